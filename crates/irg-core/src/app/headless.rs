@@ -1,0 +1,260 @@
+//! The headless runner: an EGL device (Mesa's llvmpipe on a machine without a GPU), a surfaceless
+//! OpenGL 3.3 core context and an offscreen framebuffer, driven at a fixed time step.
+
+use std::path::Path;
+use std::rc::Rc;
+
+use anyhow::Context as _;
+use glutin::api::egl::{device::Device, display::Display};
+use glutin::config::{Api, ConfigTemplateBuilder, ConfigSurfaceTypes};
+use glutin::api::egl::context::PossiblyCurrentContext;
+use glutin::context::{ContextApi, ContextAttributesBuilder, GlProfile, Version};
+use glutin::display::GlDisplay;
+
+use super::ctx::Ctx;
+use super::input::Input;
+use super::script::Step;
+use super::{save_png, Exercise, RunOptions, StartError};
+use crate::assets::Assets;
+use crate::gl::{read_pixels_rgba, GlErrorCounter, GlInfo, OffscreenTarget};
+
+/// The fixed time step of headless runs, so animations and camera flights are reproducible.
+pub const HEADLESS_DT: f32 = 1.0 / 60.0;
+
+/// A surfaceless OpenGL context on an EGL device, current on this thread.
+pub struct HeadlessGl {
+    /// The glow context.
+    pub gl: glow::Context,
+    /// Version, renderer and GLSL version.
+    pub info: GlInfo,
+    context: PossiblyCurrentContext,
+    _display: Display,
+}
+
+fn no_egl(what: &str, detail: impl std::fmt::Display) -> StartError {
+    StartError::NoOpenGl {
+        what: what.to_string(),
+        detail: detail.to_string(),
+        how: "headless runs need libEGL and Mesa: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri",
+    }
+}
+
+impl HeadlessGl {
+    /// Creates the context on the first EGL device that gives OpenGL 3.3 core.
+    pub fn new() -> Result<Self, StartError> {
+        let devices: Vec<Device> = Device::query_devices()
+            .map_err(|e| no_egl("no EGL device could be listed", e))?
+            .collect();
+        let mut last_error = String::from("no EGL device found");
+        for device in &devices {
+            match Self::on_device(device) {
+                Ok(gl) => return Ok(gl),
+                Err(e) => {
+                    log::debug!("EGL device {:?} unusable: {e}", device.name());
+                    last_error = e;
+                }
+            }
+        }
+        Err(no_egl("cannot create a headless OpenGL 3.3 core context", last_error))
+    }
+
+    fn on_device(device: &Device) -> Result<Self, String> {
+        // SAFETY: no native display is passed, which `with_device` allows.
+        let display = unsafe { Display::with_device(device, None) }.map_err(|e| e.to_string())?;
+        let template = ConfigTemplateBuilder::new()
+            .with_api(Api::OPENGL)
+            .with_surface_type(ConfigSurfaceTypes::empty())
+            .build();
+        // SAFETY: the template is valid for this display.
+        let config = unsafe { display.find_configs(template) }
+            .map_err(|e| e.to_string())?
+            .next()
+            .ok_or("no OpenGL config on this EGL device")?;
+        let attributes = ContextAttributesBuilder::new()
+            .with_profile(GlProfile::Core)
+            .with_context_api(ContextApi::OpenGl(Some(Version::new(3, 3))))
+            .with_debug(true)
+            .build(None);
+        // SAFETY: the config belongs to the display.
+        let context = unsafe { display.create_context(&config, &attributes) }
+            .map_err(|e| e.to_string())?
+            .make_current_surfaceless()
+            .map_err(|e| e.to_string())?;
+        // SAFETY: the context is current on this thread; symbols come from its own display.
+        let gl = unsafe {
+            glow::Context::from_loader_function_cstr(|s| display.get_proc_address(s))
+        };
+        let info = GlInfo::query(&gl);
+        if !info.meets_requirement() {
+            return Err(format!("the device offers OpenGL {} ({}), 3.3 is needed", info.version, info.renderer));
+        }
+        Ok(HeadlessGl { gl, info, context, _display: display })
+    }
+}
+
+/// One headless run of an exercise: the context, the offscreen target, the exercise and its `Ctx`.
+/// Tests drive it step by step; `--headless` runs a script through it.
+pub struct HeadlessRun<E: Exercise> {
+    // Field order is drop order: the exercise and the context's users go before the context.
+    exercise: Option<E>,
+    ctx: Ctx,
+    target: Option<OffscreenTarget>,
+    frames: u64,
+    gl_holder: Rc<glow::Context>,
+    _egl: HeadlessGlHandle,
+}
+
+/// Keeps the EGL context and display alive after the glow context moved into an `Rc`.
+struct HeadlessGlHandle {
+    _context: PossiblyCurrentContext,
+    _display: Display,
+}
+
+impl<E: Exercise> HeadlessRun<E> {
+    /// Creates the context and the exercise at `size` (the exercise's default when `None`).
+    pub fn new(size: Option<(u32, u32)>, model: Option<&Path>) -> Result<Self, StartError> {
+        let size = size.unwrap_or(E::SIZE);
+        let HeadlessGl { mut gl, context, _display, .. } = HeadlessGl::new()?;
+        let errors = GlErrorCounter::default();
+        errors.install(&mut gl);
+        let gl = Rc::new(gl);
+        let target = OffscreenTarget::new(&gl, size).map_err(|e| no_egl("offscreen framebuffer", e))?;
+        let assets = Assets::locate().map_err(|e| StartError::Exercise(e.into()))?;
+        let mut ctx = Ctx::new(
+            Rc::clone(&gl),
+            assets,
+            model.map(Path::to_path_buf),
+            size,
+            Some(target.framebuffer()),
+            errors,
+        );
+        ctx.begin_frame();
+        let exercise = E::new(&mut ctx).map_err(StartError::Exercise)?;
+        Ok(HeadlessRun {
+            exercise: Some(exercise),
+            ctx,
+            target: Some(target),
+            frames: 0,
+            gl_holder: gl,
+            _egl: HeadlessGlHandle { _context: context, _display },
+        })
+    }
+
+    /// The exercise, to inspect its state in a test.
+    pub fn exercise(&self) -> &E {
+        self.exercise.as_ref().expect("exercise exists until drop")
+    }
+
+    /// The exercise, mutably.
+    pub fn exercise_mut(&mut self) -> &mut E {
+        self.exercise.as_mut().expect("exercise exists until drop")
+    }
+
+    /// The runtime context.
+    pub fn ctx(&self) -> &Ctx {
+        &self.ctx
+    }
+
+    /// Frames rendered so far.
+    pub fn frames(&self) -> u64 {
+        self.frames
+    }
+
+    /// Delivers one input event.
+    pub fn send(&mut self, event: &Input) {
+        self.ctx.track(event);
+        if let Some(ex) = self.exercise.as_mut() {
+            ex.input(&mut self.ctx, event);
+        }
+    }
+
+    /// Renders one frame: update by the fixed step, then render.
+    pub fn frame(&mut self) {
+        self.ctx.advance_time(HEADLESS_DT);
+        if let Some(ex) = self.exercise.as_mut() {
+            ex.update(&mut self.ctx, HEADLESS_DT);
+            self.ctx.begin_frame();
+            ex.render(&mut self.ctx);
+        }
+        self.ctx.poll_errors();
+        self.frames += 1;
+    }
+
+    /// Changes the drawable size, as a window resize would.
+    pub fn resize(&mut self, width: u32, height: u32) -> Result<(), String> {
+        if let Some(t) = self.target.as_mut() {
+            t.resize(&self.gl_holder, (width, height))?;
+        }
+        self.ctx.set_size((width, height));
+        self.send(&Input::Resized { width, height });
+        Ok(())
+    }
+
+    /// Reads back the last frame, right side up.
+    pub fn screenshot(&self) -> image::RgbaImage {
+        // SAFETY: binds our own live target for reading.
+        unsafe {
+            use glow::HasContext;
+            self.gl_holder.bind_framebuffer(glow::READ_FRAMEBUFFER, self.target.as_ref().map(|t| t.framebuffer()));
+        }
+        read_pixels_rgba(&self.gl_holder, self.ctx.size())
+    }
+
+    /// Applies one script step (a `screenshot` step writes its file).
+    pub fn apply(&mut self, step: &Step) -> anyhow::Result<()> {
+        match step {
+            Step::Event(e) => self.send(e),
+            Step::Frames(n) => (0..*n).for_each(|_| self.frame()),
+            Step::Resize(w, h) => self.resize(*w, *h).map_err(anyhow::Error::msg)?,
+            Step::Screenshot(p) => {
+                if self.frames == 0 {
+                    self.frame();
+                }
+                save_png(&self.screenshot(), p)?;
+                println!("screenshot: {}", p.display());
+            }
+        }
+        Ok(())
+    }
+}
+
+impl<E: Exercise> Drop for HeadlessRun<E> {
+    fn drop(&mut self) {
+        // The exercise deletes its GL objects while the context is still current.
+        self.exercise = None;
+        if let Some(t) = self.target.take() {
+            t.destroy(&self.gl_holder);
+        }
+    }
+}
+
+/// `--headless`: run the script, then `frames` frames (default 1), then write the screenshot.
+pub(crate) fn run_to_end<E: Exercise>(options: RunOptions) -> anyhow::Result<()> {
+    let mut run = HeadlessRun::<E>::new(options.size, options.model.as_deref())?;
+    for step in &options.steps {
+        run.apply(step)?;
+        if run.ctx.quit_requested {
+            break;
+        }
+    }
+    for _ in 0..options.frames.unwrap_or(1) {
+        if run.ctx.quit_requested {
+            break;
+        }
+        run.frame();
+    }
+    if let Some(path) = &options.screenshot {
+        save_png(&run.screenshot(), path).context("--screenshot")?;
+        println!("screenshot: {}", path.display());
+    }
+    let errors = run.ctx.errors().count();
+    if errors > 0 {
+        log::warn!("{errors} OpenGL error(s) during the run (RUST_LOG=debug shows them)");
+    }
+    Ok(())
+}
+
+/// Prints what the headless context offers (`cargo xtask doctor`).
+pub fn describe_headless() -> Result<GlInfo, StartError> {
+    HeadlessGl::new().map(|h| h.info)
+}

@@ -1,0 +1,193 @@
+//! The input-script grammar of DESIGN.md §4: commands separated by `;` or newlines, applied in order
+//! before the frames that follow them.
+
+use std::path::PathBuf;
+
+use super::input::{Input, Key, MouseButton};
+
+/// One step of a script.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Step {
+    /// Deliver an event to the exercise.
+    Event(Input),
+    /// Render this many frames.
+    Frames(u32),
+    /// Resize the drawable to this many pixels.
+    Resize(u32, u32),
+    /// Write a PNG of the current frame.
+    Screenshot(PathBuf),
+}
+
+/// A script that does not parse: names the command and its position (1-based).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("input script, command {index} `{command}`: {problem}")]
+pub struct ScriptError {
+    /// 1-based position of the command in the script.
+    pub index: usize,
+    /// The command as written.
+    pub command: String,
+    /// What is wrong with it.
+    pub problem: String,
+}
+
+/// Parses a whole script into steps. A `click` becomes a press and a release at the same place
+/// (after a cursor move there, as a real mouse would report); `key` a press and a release.
+pub fn parse_script(text: &str) -> Result<Vec<Step>, ScriptError> {
+    let mut steps = Vec::new();
+    let commands = text.split([';', '\n']).map(str::trim).filter(|c| !c.is_empty() && !c.starts_with('#'));
+    for (i, command) in commands.enumerate() {
+        let err = |problem: &str| ScriptError { index: i + 1, command: command.to_string(), problem: problem.to_string() };
+        let words: Vec<&str> = command.split_whitespace().collect();
+        let args = &words[1..];
+        let num = |s: &str| s.parse::<f64>().ok().filter(|v| v.is_finite());
+        let two = |what: &str| -> Result<(f64, f64), ScriptError> {
+            match args {
+                [a, b] => match (num(a), num(b)) {
+                    (Some(a), Some(b)) => Ok((a, b)),
+                    _ => Err(err(&format!("expects two numbers ({what})"))),
+                },
+                _ => Err(err(&format!("expects two numbers ({what})"))),
+            }
+        };
+        let key = || -> Result<Key, ScriptError> {
+            match args {
+                [k] => Key::parse(k).ok_or_else(|| err(&format!("unknown key `{k}`"))),
+                _ => Err(err("expects one key name")),
+            }
+        };
+        match words[0].to_ascii_lowercase().as_str() {
+            c @ ("click" | "rclick" | "mclick") => {
+                let (x, y) = two("X Y")?;
+                if x < 0.0 || y < 0.0 {
+                    return Err(err("coordinates must not be negative"));
+                }
+                let button = match c {
+                    "click" => MouseButton::Left,
+                    "rclick" => MouseButton::Right,
+                    _ => MouseButton::Middle,
+                };
+                steps.push(Step::Event(Input::CursorMoved { x, y }));
+                steps.push(Step::Event(Input::MousePress { button, x, y }));
+                steps.push(Step::Event(Input::MouseRelease { button, x, y }));
+            }
+            "move" => {
+                let (x, y) = two("X Y")?;
+                steps.push(Step::Event(Input::CursorMoved { x, y }));
+            }
+            "mouse" => {
+                let (dx, dy) = two("DX DY")?;
+                steps.push(Step::Event(Input::MouseMotion { dx, dy }));
+            }
+            "scroll" => match args {
+                [d] => match num(d) {
+                    Some(dy) => steps.push(Step::Event(Input::Scroll { dy: dy as f32 })),
+                    None => return Err(err("expects a number")),
+                },
+                _ => return Err(err("expects a number")),
+            },
+            "key" => {
+                let k = key()?;
+                steps.push(Step::Event(Input::KeyPress(k)));
+                steps.push(Step::Event(Input::KeyRelease(k)));
+            }
+            "down" => steps.push(Step::Event(Input::KeyPress(key()?))),
+            "up" => steps.push(Step::Event(Input::KeyRelease(key()?))),
+            "frames" => match args {
+                [n] => match n.parse::<u32>() {
+                    Ok(n) if n > 0 => steps.push(Step::Frames(n)),
+                    _ => return Err(err("expects a positive whole number")),
+                },
+                _ => return Err(err("expects a positive whole number")),
+            },
+            "resize" => match args {
+                [w, h] => match (w.parse::<u32>(), h.parse::<u32>()) {
+                    (Ok(w), Ok(h)) if w > 0 && h > 0 && w <= 16384 && h <= 16384 => steps.push(Step::Resize(w, h)),
+                    _ => return Err(err("expects a width and a height from 1 to 16384")),
+                },
+                _ => return Err(err("expects a width and a height from 1 to 16384")),
+            },
+            "screenshot" => match args {
+                [p] => steps.push(Step::Screenshot(PathBuf::from(p))),
+                _ => return Err(err("expects one path (without spaces)")),
+            },
+            other => return Err(err(&format!("unknown command `{other}` (known: click, rclick, mclick, move, mouse, scroll, key, down, up, frames, resize, screenshot)"))),
+        }
+    }
+    Ok(steps)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_command_of_the_grammar_parses() {
+        let s = parse_script(
+            "click 10 20; rclick 1 2\nmove 3 4; mouse -5 6.5; key a; down w; up w; key plus; key f1; key space;\
+             frames 3; resize 640 480; screenshot out.png; scroll 1; mclick 0 0; key escape; key left; key 7",
+        )
+        .unwrap();
+        use Input::*;
+        use MouseButton::*;
+        assert_eq!(s[0], Step::Event(CursorMoved { x: 10.0, y: 20.0 }));
+        assert_eq!(s[1], Step::Event(MousePress { button: Left, x: 10.0, y: 20.0 }));
+        assert_eq!(s[2], Step::Event(MouseRelease { button: Left, x: 10.0, y: 20.0 }));
+        assert_eq!(s[4], Step::Event(MousePress { button: Right, x: 1.0, y: 2.0 }));
+        assert_eq!(s[6], Step::Event(CursorMoved { x: 3.0, y: 4.0 }));
+        assert_eq!(s[7], Step::Event(MouseMotion { dx: -5.0, dy: 6.5 }));
+        assert_eq!(s[8], Step::Event(KeyPress(Key::Char('a'))));
+        assert_eq!(s[9], Step::Event(KeyRelease(Key::Char('a'))));
+        assert_eq!(s[10], Step::Event(KeyPress(Key::Char('w'))));
+        assert_eq!(s[11], Step::Event(KeyRelease(Key::Char('w'))));
+        assert_eq!(s[12], Step::Event(KeyPress(Key::Plus)));
+        assert_eq!(s[14], Step::Event(KeyPress(Key::F(1))));
+        assert_eq!(s[16], Step::Event(KeyPress(Key::Space)));
+        assert_eq!(s[18], Step::Frames(3));
+        assert_eq!(s[19], Step::Resize(640, 480));
+        assert_eq!(s[20], Step::Screenshot(PathBuf::from("out.png")));
+        assert_eq!(s[21], Step::Event(Scroll { dy: 1.0 }));
+        assert_eq!(s[23], Step::Event(MousePress { button: Middle, x: 0.0, y: 0.0 }));
+        assert_eq!(s[25], Step::Event(KeyPress(Key::Escape)));
+        assert_eq!(s[27], Step::Event(KeyPress(Key::Left)));
+        assert_eq!(s[29], Step::Event(KeyPress(Key::Char('7'))));
+    }
+
+    #[test]
+    fn empty_script_and_comments_are_fine() {
+        assert_eq!(parse_script("").unwrap(), vec![]);
+        assert_eq!(parse_script(" ; \n# a comment\n").unwrap(), vec![]);
+    }
+
+    #[test]
+    fn malformed_commands_name_themselves_and_their_position() {
+        let cases = [
+            ("click 1 2; jump 3", 2, "unknown command `jump`"),
+            ("click 1", 1, "expects two numbers"),
+            ("key a; key nosuchkey", 2, "unknown key `nosuchkey`"),
+            ("frames 0", 1, "positive whole number"),
+            ("frames x", 1, "positive whole number"),
+            ("resize 0 10", 1, "width and a height"),
+            ("key f13", 1, "unknown key"),
+            ("screenshot", 1, "one path"),
+            ("move 1 NaN", 1, "two numbers"),
+            ("click -1 3", 1, "negative"),
+            ("key", 1, "one key name"),
+        ];
+        for (script, index, problem) in cases {
+            let e = parse_script(script).unwrap_err();
+            assert_eq!(e.index, index, "{script}");
+            assert!(e.problem.contains(problem), "{script}: {}", e.problem);
+            assert!(e.to_string().contains(&format!("command {index}")));
+        }
+    }
+
+    #[test]
+    fn key_names() {
+        assert_eq!(Key::parse("A"), Some(Key::Char('a')));
+        assert_eq!(Key::parse("f12"), Some(Key::F(12)));
+        assert_eq!(Key::parse("f0"), None);
+        assert_eq!(Key::parse("ab"), None);
+        assert_eq!(Key::parse("minus"), Some(Key::Minus));
+        assert_eq!(Key::parse("down"), Some(Key::Down));
+    }
+}

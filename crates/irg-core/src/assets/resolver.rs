@@ -1,0 +1,184 @@
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
+
+/// Environment variable that points at a folder holding `shaders/` and `resources/`.
+pub const ASSETS_ENV: &str = "IRG_ASSETS";
+
+/// A shader or resource could not be found; lists every place that was tried.
+#[derive(Debug, thiserror::Error)]
+pub enum AssetError {
+    /// No asset root holds a `shaders/` folder.
+    #[error("cannot find the asset folders (shaders/, resources/). Tried:\n{}\nSet {ASSETS_ENV} to the folder that holds them, or run `cargo xtask dist`.", list(.tried))]
+    NoRoot {
+        /// Candidate roots, in the order tried.
+        tried: Vec<PathBuf>,
+    },
+    /// The root was found but the file is not in it.
+    #[error("{kind} `{name}` not found. Tried:\n{}", list(.tried))]
+    NotFound {
+        /// "shader" or "resource".
+        kind: &'static str,
+        /// The name asked for.
+        name: String,
+        /// Every path that was looked at.
+        tried: Vec<PathBuf>,
+    },
+}
+
+fn list(paths: &[PathBuf]) -> String {
+    paths.iter().map(|p| format!("  {}", p.display())).collect::<Vec<_>>().join("\n")
+}
+
+/// Finds `shaders/` and `resources/` without ever depending on the working directory alone.
+///
+/// The order (DESIGN.md §5): `IRG_ASSETS`; the folder beside the executable (what `cargo xtask dist`
+/// lays out: the template's post-build copy); the workspace root known at compile time. Running from
+/// the workspace therefore always sees the edited shaders, never a stale copy.
+#[derive(Debug, Clone)]
+pub struct Assets {
+    roots: Vec<PathBuf>,
+}
+
+impl Assets {
+    /// Locates the asset roots for this process.
+    pub fn locate() -> Result<Self, AssetError> {
+        let exe_dir = std::env::current_exe().ok().and_then(|p| p.parent().map(Path::to_path_buf));
+        Self::locate_from(std::env::var_os(ASSETS_ENV), exe_dir.as_deref(), &workspace_root())
+    }
+
+    /// The lookup with its inputs made explicit (for tests and tools). Every candidate that holds a
+    /// `shaders/` or `resources/` folder is kept, in order, so a dist folder without one of them
+    /// still finds the other in the workspace.
+    pub fn locate_from(
+        env: Option<OsString>,
+        exe_dir: Option<&Path>,
+        workspace: &Path,
+    ) -> Result<Self, AssetError> {
+        let mut candidates = Vec::new();
+        if let Some(env) = env.filter(|e| !e.is_empty()) {
+            candidates.push(PathBuf::from(env));
+        }
+        if let Some(dir) = exe_dir {
+            candidates.push(dir.to_path_buf());
+        }
+        candidates.push(workspace.to_path_buf());
+        let roots: Vec<PathBuf> = candidates
+            .iter()
+            .filter(|c| c.join("shaders").is_dir() || c.join("resources").is_dir())
+            .cloned()
+            .collect();
+        if roots.is_empty() {
+            return Err(AssetError::NoRoot {
+                tried: candidates.iter().map(|c| c.join("shaders")).collect(),
+            });
+        }
+        Ok(Assets { roots })
+    }
+
+    /// An explicit single root (tests, `dist` checks).
+    pub fn with_root(root: impl Into<PathBuf>) -> Self {
+        Assets { roots: vec![root.into()] }
+    }
+
+    /// The first root: where `resources/` of this run lives.
+    pub fn root(&self) -> &Path {
+        &self.roots[0]
+    }
+
+    /// Path of a shader file, e.g. `shader("vjezba3/triangle.vert")`.
+    pub fn shader(&self, name: &str) -> Result<PathBuf, AssetError> {
+        self.find("shaders", "shader", name)
+    }
+
+    /// Path of a resource file, e.g. `resource("glava/glava.obj")`.
+    pub fn resource(&self, name: &str) -> Result<PathBuf, AssetError> {
+        self.find("resources", "resource", name)
+    }
+
+    /// Every `shaders/` folder in use, for the hot-reload watcher.
+    pub fn shader_dirs(&self) -> Vec<PathBuf> {
+        self.roots.iter().map(|r| r.join("shaders")).filter(|d| d.is_dir()).collect()
+    }
+
+    fn find(&self, folder: &str, kind: &'static str, name: &str) -> Result<PathBuf, AssetError> {
+        let tried: Vec<PathBuf> = self.roots.iter().map(|r| r.join(folder).join(name)).collect();
+        match tried.iter().find(|p| p.is_file()) {
+            Some(p) => Ok(p.clone()),
+            None => Err(AssetError::NotFound { kind, name: name.to_string(), tried }),
+        }
+    }
+}
+
+/// The workspace root as seen when irg-core was compiled (`crates/irg-core/../..`).
+pub fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join("..").components().collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temp_root(name: &str, with: &[&str]) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("irg-assets-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        for w in with {
+            std::fs::create_dir_all(dir.join(w)).unwrap();
+        }
+        dir
+    }
+
+    #[test]
+    fn environment_variable_comes_first() {
+        let env = temp_root("env", &["shaders"]);
+        std::fs::write(env.join("shaders/a.vert"), "x").unwrap();
+        let exe = temp_root("env-exe", &["shaders"]);
+        std::fs::write(exe.join("shaders/a.vert"), "y").unwrap();
+        let a = Assets::locate_from(Some(env.clone().into()), Some(&exe), &workspace_root()).unwrap();
+        assert_eq!(a.shader("a.vert").unwrap(), env.join("shaders/a.vert"));
+    }
+
+    #[test]
+    fn folder_beside_the_executable_comes_before_the_workspace() {
+        let exe = temp_root("exe", &["shaders", "resources"]);
+        std::fs::write(exe.join("resources/k.obj"), "v 0 0 0").unwrap();
+        let a = Assets::locate_from(None, Some(&exe), &workspace_root()).unwrap();
+        assert_eq!(a.root(), exe.as_path());
+        assert_eq!(a.resource("k.obj").unwrap(), exe.join("resources/k.obj"));
+    }
+
+    #[test]
+    fn workspace_root_is_the_fallback() {
+        let empty = temp_root("empty", &[]);
+        let a = Assets::locate_from(None, Some(&empty), &workspace_root()).unwrap();
+        assert_eq!(a.root(), workspace_root().as_path());
+        assert!(a.shader_dirs().iter().all(|d| d.ends_with("shaders")));
+    }
+
+    #[test]
+    fn empty_environment_variable_is_ignored() {
+        let a = Assets::locate_from(Some(OsString::new()), None, &workspace_root()).unwrap();
+        assert_eq!(a.root(), workspace_root().as_path());
+    }
+
+    #[test]
+    fn nothing_found_lists_every_place_tried() {
+        let env = temp_root("none-env", &[]);
+        let exe = temp_root("none-exe", &[]);
+        let ws = temp_root("none-ws", &[]);
+        let err = Assets::locate_from(Some(env.clone().into()), Some(&exe), &ws).unwrap_err();
+        let text = err.to_string();
+        for p in [&env, &exe, &ws] {
+            assert!(text.contains(&p.join("shaders").display().to_string()), "{text}");
+        }
+        assert!(text.contains(ASSETS_ENV));
+    }
+
+    #[test]
+    fn missing_file_lists_paths() {
+        let exe = temp_root("miss", &["shaders"]);
+        let a = Assets::locate_from(None, Some(&exe), &workspace_root()).unwrap();
+        let err = a.shader("nope/x.frag").unwrap_err().to_string();
+        assert!(err.contains(&exe.join("shaders/nope/x.frag").display().to_string()), "{err}");
+        assert!(err.contains("shader `nope/x.frag` not found"), "{err}");
+    }
+}

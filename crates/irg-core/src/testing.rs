@@ -1,0 +1,206 @@
+//! Helpers for headless tests: run an exercise with a script on an offscreen context, look at the
+//! pixels, compare with a golden image.
+//!
+//! Runs are serialised by a process-wide lock: llvmpipe already uses every core for one context,
+//! and one context at a time keeps GL state and timings independent between tests.
+
+use std::path::PathBuf;
+use std::sync::{Mutex, MutexGuard};
+
+use image::{Rgba, RgbaImage};
+
+use crate::app::{parse_script, Exercise, HeadlessRun, StartError, Step};
+
+static GL_LOCK: Mutex<()> = Mutex::new(());
+
+/// A finished (or paused) headless run, holding the GL lock until dropped.
+pub struct TestRun<E: Exercise> {
+    /// The run: step it further, inspect the exercise, read pixels.
+    pub run: HeadlessRun<E>,
+    /// The last frame, right side up.
+    pub image: RgbaImage,
+    _lock: MutexGuard<'static, ()>,
+}
+
+impl<E: Exercise> TestRun<E> {
+    /// The exercise's state.
+    pub fn exercise(&self) -> &E {
+        self.run.exercise()
+    }
+
+    /// Colour at image pixel (x, y), origin top-left.
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        self.image.get_pixel(x, y).0
+    }
+
+    /// Applies more of a script, then renders one frame and refreshes [`TestRun::image`].
+    pub fn script(&mut self, script: &str) {
+        let steps = parse_script(script).unwrap_or_else(|e| panic!("bad test script: {e}"));
+        for s in &steps {
+            self.run.apply(s).unwrap_or_else(|e| panic!("{e:#}"));
+        }
+        self.run.frame();
+        self.image = self.run.screenshot();
+    }
+
+    /// GL errors during the run so far.
+    pub fn gl_errors(&self) -> u32 {
+        self.run.ctx().gl_errors()
+    }
+}
+
+/// Runs `E` headless at `size` (its default when `None`) through `script`, then renders one more
+/// frame and reads it back.
+///
+/// Returns `None` (after printing why) when this machine has no EGL/OpenGL 3.3 and `CI` is not
+/// set; with `CI` set that is a test failure, so CI can never pass by skipping. Any other failure
+/// (the exercise cannot start, a bad script) panics with the message.
+pub fn run<E: Exercise>(size: Option<(u32, u32)>, script: &str) -> Option<TestRun<E>> {
+    run_with_model::<E>(size, None, script)
+}
+
+/// [`run`] with a model path, as given on the command line.
+pub fn run_with_model<E: Exercise>(
+    size: Option<(u32, u32)>,
+    model: Option<PathBuf>,
+    script: &str,
+) -> Option<TestRun<E>> {
+    let lock = GL_LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let steps: Vec<Step> = parse_script(script).unwrap_or_else(|e| panic!("bad test script: {e}"));
+    let mut run = match HeadlessRun::<E>::new(size, model.as_deref()) {
+        Ok(r) => r,
+        Err(e @ StartError::NoOpenGl { .. }) => {
+            if std::env::var_os("CI").is_some() {
+                panic!("CI is set but no headless OpenGL context could be made:\n{e}");
+            }
+            eprintln!("skipped: no headless OpenGL here ({e})");
+            return None;
+        }
+        Err(e) => panic!("{} failed to start: {e}", E::TITLE),
+    };
+    for s in &steps {
+        run.apply(s).unwrap_or_else(|e| panic!("{e:#}"));
+    }
+    run.frame();
+    let image = run.screenshot();
+    Some(TestRun { run, image, _lock: lock })
+}
+
+/// Per-channel tolerance and pixel budget of a golden comparison.
+#[derive(Debug, Clone, Copy)]
+pub struct Tolerance {
+    /// Largest per-channel difference that still counts as equal.
+    pub channel: u8,
+    /// Fraction of pixels (0..1) allowed to differ by more than `channel`.
+    pub budget: f64,
+}
+
+impl Default for Tolerance {
+    /// Rasterisers differ in rounding at triangle edges; 8/255 and 0.5 % of the pixels absorbs
+    /// that and still catches any real change of what is drawn.
+    fn default() -> Self {
+        Tolerance { channel: 8, budget: 0.005 }
+    }
+}
+
+/// Where golden images live: `tests/golden/` of the workspace.
+pub fn golden_dir() -> PathBuf {
+    crate::assets::workspace_root().join("tests").join("golden")
+}
+
+/// Compares `image` with `tests/golden/<name>.png`. On a mismatch writes `<name>-actual.png` and
+/// `<name>-diff.png` beside it and panics with the numbers. `IRG_BLESS=1` (what `cargo xtask bless`
+/// sets) rewrites the reference instead, except under CI, where blessing is refused.
+pub fn assert_golden(name: &str, image: &RgbaImage, tolerance: Tolerance) {
+    let dir = golden_dir();
+    let reference = dir.join(format!("{name}.png"));
+    let bless = std::env::var_os("IRG_BLESS").is_some_and(|v| v == "1");
+    if bless {
+        assert!(std::env::var_os("CI").is_none(), "refusing to bless golden images under CI");
+        std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("cannot create {}: {e}", dir.display()));
+        image.save(&reference).unwrap_or_else(|e| panic!("cannot write {}: {e}", reference.display()));
+        eprintln!("blessed {}", reference.display());
+        return;
+    }
+    let expected = match image::open(&reference) {
+        Ok(i) => i.to_rgba8(),
+        Err(e) => panic!(
+            "golden image {} cannot be read ({e}); run `cargo xtask bless` to create it and look at it before committing",
+            reference.display()
+        ),
+    };
+    let report = compare(&expected, image, tolerance);
+    if let Err(msg) = report {
+        let actual = dir.join(format!("{name}-actual.png"));
+        let diff = dir.join(format!("{name}-diff.png"));
+        let _ = image.save(&actual);
+        let _ = diff_image(&expected, image).save(&diff);
+        panic!("{name}: {msg}\n  reference {}\n  actual    {}\n  diff      {}", reference.display(), actual.display(), diff.display());
+    }
+}
+
+/// Compares two images under a tolerance; `Err` says how they differ.
+pub fn compare(expected: &RgbaImage, actual: &RgbaImage, tolerance: Tolerance) -> Result<(), String> {
+    if expected.dimensions() != actual.dimensions() {
+        return Err(format!("size {:?} differs from the reference {:?}", actual.dimensions(), expected.dimensions()));
+    }
+    let differing = expected
+        .pixels()
+        .zip(actual.pixels())
+        .filter(|(a, b)| a.0.iter().zip(b.0.iter()).any(|(x, y)| x.abs_diff(*y) > tolerance.channel))
+        .count();
+    let total = (expected.width() * expected.height()).max(1) as f64;
+    if differing as f64 / total > tolerance.budget {
+        return Err(format!(
+            "{differing} of {total} pixels differ by more than {} (budget {:.2} %)",
+            tolerance.channel,
+            tolerance.budget * 100.0
+        ));
+    }
+    Ok(())
+}
+
+fn diff_image(a: &RgbaImage, b: &RgbaImage) -> RgbaImage {
+    let (w, h) = (a.width().min(b.width()), a.height().min(b.height()));
+    RgbaImage::from_fn(w, h, |x, y| {
+        let (p, q) = (a.get_pixel(x, y).0, b.get_pixel(x, y).0);
+        let d = |i: usize| p[i].abs_diff(q[i]).saturating_mul(4);
+        Rgba([d(0), d(1), d(2), 255])
+    })
+}
+
+/// Whether two colours are within `tol` per channel (alpha ignored).
+pub fn near(a: [u8; 4], b: [u8; 4], tol: u8) -> bool {
+    a[..3].iter().zip(&b[..3]).all(|(x, y)| x.abs_diff(*y) <= tol)
+}
+
+/// An `[f32; 3]` colour as the 8-bit value GL writes for it.
+pub fn rgb8(c: [f32; 3]) -> [u8; 4] {
+    let q = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+    [q(c[0]), q(c[1]), q(c[2]), 255]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn comparison_respects_tolerance_and_budget() {
+        let a = RgbaImage::from_pixel(10, 10, Rgba([100, 100, 100, 255]));
+        let mut b = a.clone();
+        b.put_pixel(0, 0, Rgba([105, 100, 100, 255]));
+        assert!(compare(&a, &b, Tolerance::default()).is_ok());
+        b.put_pixel(1, 0, Rgba([200, 100, 100, 255]));
+        assert!(compare(&a, &b, Tolerance::default()).is_err());
+        assert!(compare(&a, &b, Tolerance { channel: 8, budget: 0.02 }).is_ok());
+        let c = RgbaImage::new(5, 5);
+        assert!(compare(&a, &c, Tolerance::default()).unwrap_err().contains("size"));
+    }
+
+    #[test]
+    fn colour_helpers() {
+        assert_eq!(rgb8([0.5, 1.0, 1.0]), [128, 255, 255, 255]);
+        assert!(near([1, 2, 3, 0], [3, 2, 1, 255], 2));
+        assert!(!near([1, 2, 3, 0], [4, 2, 1, 255], 2));
+    }
+}

@@ -1,0 +1,1 @@
+//! Cross-exercise headless tests live in tests/.
