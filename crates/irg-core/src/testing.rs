@@ -13,13 +13,24 @@ use crate::app::{parse_script, Exercise, HeadlessRun, StartError, Step};
 
 static GL_LOCK: Mutex<()> = Mutex::new(());
 
+thread_local! {
+    static HOLDS_LOCK: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
 /// A finished (or paused) headless run, holding the GL lock until dropped.
 pub struct TestRun<E: Exercise> {
+    // Declared first so the run (and its GL context) is gone before the lock is released.
     /// The run: step it further, inspect the exercise, read pixels.
     pub run: HeadlessRun<E>,
     /// The last frame, right side up.
     pub image: RgbaImage,
     _lock: MutexGuard<'static, ()>,
+}
+
+impl<E: Exercise> Drop for TestRun<E> {
+    fn drop(&mut self) {
+        HOLDS_LOCK.with(|h| h.set(false));
+    }
 }
 
 impl<E: Exercise> TestRun<E> {
@@ -65,7 +76,13 @@ pub fn run_with_model<E: Exercise>(
     model: Option<PathBuf>,
     script: &str,
 ) -> Option<TestRun<E>> {
+    // A second run while this thread still holds a TestRun would wait for itself forever.
+    assert!(
+        !HOLDS_LOCK.with(|h| h.get()),
+        "a TestRun is still alive on this thread: drop it before starting another run"
+    );
     let lock = GL_LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    HOLDS_LOCK.with(|h| h.set(true));
     let steps: Vec<Step> = parse_script(script).unwrap_or_else(|e| panic!("bad test script: {e}"));
     let mut run = match HeadlessRun::<E>::new(size, model.as_deref()) {
         Ok(r) => r,

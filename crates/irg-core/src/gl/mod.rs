@@ -2,13 +2,17 @@
 //! they hide what the lab teaches (an exercise that must call `glDrawElements` still does).
 mod debug;
 mod framebuffer;
+mod raster_view;
 mod readback;
 mod shader;
+mod texture;
 
 pub use debug::GlErrorCounter;
 pub use framebuffer::OffscreenTarget;
+pub use raster_view::*;
 pub use readback::read_pixels_rgba;
 pub use shader::{Shader, ShaderError, ShaderStage};
+pub use texture::*;
 
 /// The OpenGL version every exercise needs (core profile).
 pub const REQUIRED_GL: (u32, u32) = (3, 3);

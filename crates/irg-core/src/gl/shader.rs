@@ -301,14 +301,14 @@ impl Shader {
     /// name (GL optimises unused uniforms away, so that is not an error).
     pub fn location(&self, name: &str) -> Option<glow::UniformLocation> {
         if let Some(loc) = self.inner.uniforms.borrow().get(name) {
-            return loc.clone();
+            return *loc;
         }
         // SAFETY: plain query on a linked program.
         let loc = unsafe { self.inner.gl.get_uniform_location(self.program(), name) };
         if loc.is_none() {
             log::debug!("uniform `{name}` is not active in {self:?}");
         }
-        self.inner.uniforms.borrow_mut().insert(name.to_string(), loc.clone());
+        self.inner.uniforms.borrow_mut().insert(name.to_string(), loc);
         loc
     }
 
