@@ -1,0 +1,350 @@
+use std::path::Path;
+use std::rc::Rc;
+
+use glam::{Mat3, Mat4, Vec2, Vec3};
+use glow::HasContext;
+
+use super::material::Material;
+use crate::assets::import::{load_model, ImportError, MeshData, ModelData};
+use crate::geometry::{normalization_matrix, vertex_normals, Aabb, GeometryError};
+use crate::gl::as_bytes;
+
+/// Floats per interleaved vertex: position 3, normal 3, uv 2, tangent 3 (attribute locations 0, 1,
+/// 2, 3 in every shader of the project).
+pub const FLOATS_PER_VERTEX: usize = 11;
+
+/// Why a mesh could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum MeshError {
+    /// The model file could not be imported.
+    #[error(transparent)]
+    Import(#[from] ImportError),
+    /// The data is inconsistent (bad indices, no points).
+    #[error("{0}")]
+    Geometry(#[from] GeometryError),
+    /// Attribute arrays of different lengths.
+    #[error("mesh `{name}`: {what} has {found} entries for {expected} positions")]
+    Attribute {
+        /// Mesh name.
+        name: String,
+        /// Which array.
+        what: &'static str,
+        /// Its length.
+        found: usize,
+        /// The number of positions.
+        expected: usize,
+    },
+    /// GL refused to create a buffer.
+    #[error("OpenGL: {0}")]
+    Gl(String),
+}
+
+/// Joins all meshes of a model into one (indices offset), so a whole model can be normalised and
+/// drawn as one body. An attribute that some meshes lack is dropped for normals (they are computed
+/// by formula 8.1 instead) and zero-filled for uvs and tangents.
+pub fn merge_meshes(model: &ModelData) -> MeshData {
+    let all_normals = model.meshes.iter().all(|m| !m.normals.is_empty());
+    let any_uvs = model.meshes.iter().any(|m| !m.uvs.is_empty());
+    let any_tangents = model.meshes.iter().any(|m| !m.tangents.is_empty());
+    let mut out = MeshData {
+        name: model.path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+        positions: Vec::new(),
+        normals: Vec::new(),
+        uvs: Vec::new(),
+        tangents: Vec::new(),
+        bitangents: Vec::new(),
+        indices: Vec::new(),
+        material_index: model.meshes.first().map_or(0, |m| m.material_index),
+    };
+    for m in &model.meshes {
+        let base = out.positions.len() as u32;
+        let n = m.positions.len();
+        out.positions.extend_from_slice(&m.positions);
+        if all_normals {
+            out.normals.extend_from_slice(&m.normals);
+        }
+        if any_uvs {
+            out.uvs.extend(m.uvs.iter().copied().chain(std::iter::repeat(Vec2::ZERO)).take(n));
+        }
+        if any_tangents {
+            out.tangents.extend(m.tangents.iter().copied().chain(std::iter::repeat(Vec3::ZERO)).take(n));
+        }
+        out.indices.extend(m.indices.iter().map(|i| i + base));
+    }
+    out
+}
+
+/// Interleaves the attributes for the GPU (missing uvs or tangents become zeros).
+pub fn interleave(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], tangents: &[Vec3]) -> Vec<f32> {
+    let mut out = Vec::with_capacity(positions.len() * FLOATS_PER_VERTEX);
+    for (i, p) in positions.iter().enumerate() {
+        let n = normals.get(i).copied().unwrap_or(Vec3::ZERO);
+        let uv = uvs.get(i).copied().unwrap_or(Vec2::ZERO);
+        let t = tangents.get(i).copied().unwrap_or(Vec3::ZERO);
+        out.extend_from_slice(&[p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y, t.x, t.y, t.z]);
+    }
+    out
+}
+
+/// A triangle mesh: the CPU arrays and their GPU copy (VAO + interleaved VBO + EBO).
+///
+/// The CPU arrays are the truth; every change ([`Mesh::apply_transform`],
+/// [`Mesh::use_computed_normals`]) rewrites them and refreshes the GPU copy once.
+pub struct Mesh {
+    gl: Rc<glow::Context>,
+    name: String,
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    file_normals: Vec<Vec3>,
+    computed_normals: bool,
+    uvs: Vec<Vec2>,
+    tangents: Vec<Vec3>,
+    indices: Vec<u32>,
+    vao: glow::VertexArray,
+    vbo: glow::Buffer,
+    ebo: glow::Buffer,
+    uploads: u32,
+}
+
+impl Mesh {
+    /// Uploads a mesh. When the data has no normals, vertex normals are computed by formula 8.1.
+    pub fn new(gl: &Rc<glow::Context>, data: &MeshData) -> Result<Self, MeshError> {
+        let n = data.positions.len();
+        let check = |what: &'static str, len: usize| {
+            if len != 0 && len != n {
+                Err(MeshError::Attribute { name: data.name.clone(), what, found: len, expected: n })
+            } else {
+                Ok(())
+            }
+        };
+        check("normals", data.normals.len())?;
+        check("uvs", data.uvs.len())?;
+        check("tangents", data.tangents.len())?;
+        // Validates the indices too.
+        let computed = vertex_normals(&data.positions, &data.indices)?;
+        let computed_normals = data.normals.is_empty();
+        // SAFETY: objects are created on the current context and filled below.
+        let (vao, vbo, ebo) = unsafe {
+            (
+                gl.create_vertex_array().map_err(MeshError::Gl)?,
+                gl.create_buffer().map_err(MeshError::Gl)?,
+                gl.create_buffer().map_err(MeshError::Gl)?,
+            )
+        };
+        let mut mesh = Mesh {
+            gl: Rc::clone(gl),
+            name: data.name.clone(),
+            positions: data.positions.clone(),
+            normals: if computed_normals { computed } else { data.normals.clone() },
+            file_normals: data.normals.clone(),
+            computed_normals,
+            uvs: data.uvs.clone(),
+            tangents: data.tangents.clone(),
+            indices: data.indices.clone(),
+            vao,
+            vbo,
+            ebo,
+            uploads: 0,
+        };
+        mesh.configure();
+        Ok(mesh)
+    }
+
+    /// Imports a model file, joins its meshes and uploads them; returns the mesh and the material
+    /// of its first part (the default material when the file has none). Import warnings (a missing
+    /// texture, skipped lines) are logged.
+    pub fn load(gl: &Rc<glow::Context>, path: &Path) -> Result<(Self, Material), MeshError> {
+        let model = load_model(path)?;
+        for w in &model.warnings {
+            log::warn!("{}: {w}", path.display());
+        }
+        let data = merge_meshes(&model);
+        let material = model.materials.get(data.material_index).map(Material::from).unwrap_or_default();
+        Ok((Mesh::new(gl, &data)?, material))
+    }
+
+    fn configure(&mut self) {
+        let gl = &self.gl;
+        let stride = (FLOATS_PER_VERTEX * 4) as i32;
+        // SAFETY: the VAO, VBO and EBO belong to this mesh; the EBO binding is VAO state.
+        unsafe {
+            gl.bind_vertex_array(Some(self.vao));
+            gl.bind_buffer(glow::ARRAY_BUFFER, Some(self.vbo));
+            for (location, size, offset) in [(0, 3, 0), (1, 3, 3), (2, 2, 6), (3, 3, 8)] {
+                gl.enable_vertex_attrib_array(location);
+                gl.vertex_attrib_pointer_f32(location, size, glow::FLOAT, false, stride, offset * 4);
+            }
+            gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(self.ebo));
+            gl.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, as_bytes(&self.indices), glow::STATIC_DRAW);
+            gl.bind_vertex_array(None);
+        }
+        self.upload_vertices();
+    }
+
+    fn upload_vertices(&mut self) {
+        let data = interleave(&self.positions, &self.normals, &self.uvs, &self.tangents);
+        // SAFETY: the VBO belongs to this mesh.
+        unsafe {
+            self.gl.bind_buffer(glow::ARRAY_BUFFER, Some(self.vbo));
+            self.gl.buffer_data_u8_slice(glow::ARRAY_BUFFER, as_bytes(&data), glow::STATIC_DRAW);
+            self.gl.bind_buffer(glow::ARRAY_BUFFER, None);
+        }
+        self.uploads += 1;
+    }
+
+    /// Rewrites the vertices with `m` (normals with its inverse transpose) and refreshes the GPU
+    /// copy. This is how lab 4's normalisation is applied: once, to the data.
+    pub fn apply_transform(&mut self, m: Mat4) {
+        let normal_matrix = Mat3::from_mat4(m).inverse().transpose();
+        let linear = Mat3::from_mat4(m);
+        for p in &mut self.positions {
+            *p = m.transform_point3(*p);
+        }
+        for list in [&mut self.normals, &mut self.file_normals] {
+            for n in list.iter_mut() {
+                *n = (normal_matrix * *n).normalize_or_zero();
+            }
+        }
+        for t in &mut self.tangents {
+            *t = (linear * *t).normalize_or_zero();
+        }
+        self.upload_vertices();
+    }
+
+    /// Normalises the mesh into [-1, 1]^3 as lab 4 asks (centre of the bounding box to the origin,
+    /// longest extent to 2) and returns the matrix that did it.
+    pub fn normalize(&mut self) -> Result<Mat4, MeshError> {
+        let m = normalization_matrix(&self.bounding_box()?)?;
+        self.apply_transform(m);
+        Ok(m)
+    }
+
+    /// Switches between the file's normals and those computed by formula 8.1 (when the file has
+    /// none, the computed ones are always used). Returns whether computed normals are now in use.
+    pub fn use_computed_normals(&mut self, computed: bool) -> bool {
+        let computed = computed || self.file_normals.is_empty();
+        if computed != self.computed_normals {
+            self.normals = if computed {
+                // Indices were validated when the mesh was made.
+                vertex_normals(&self.positions, &self.indices).unwrap_or_default()
+            } else {
+                self.file_normals.clone()
+            };
+            self.computed_normals = computed;
+            self.upload_vertices();
+        }
+        self.computed_normals
+    }
+
+    /// Whether the normals in use were computed (formula 8.1) rather than read from the file.
+    pub fn computed_normals(&self) -> bool {
+        self.computed_normals
+    }
+
+    /// The axis-aligned bounding box of the positions.
+    pub fn bounding_box(&self) -> Result<Aabb, MeshError> {
+        Ok(Aabb::from_points(&self.positions)?)
+    }
+
+    /// Binds the VAO and draws all triangles with `glDrawElements`.
+    pub fn draw(&self) {
+        // SAFETY: the VAO holds a valid EBO of `indices.len()` u32 indices.
+        unsafe {
+            self.gl.bind_vertex_array(Some(self.vao));
+            self.gl.draw_elements(glow::TRIANGLES, self.indices.len() as i32, glow::UNSIGNED_INT, 0);
+        }
+    }
+
+    /// The VAO, for exercises that issue their own draw calls.
+    pub fn vao(&self) -> glow::VertexArray {
+        self.vao
+    }
+
+    /// Name from the file.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Vertex positions.
+    pub fn positions(&self) -> &[Vec3] {
+        &self.positions
+    }
+
+    /// Vertex normals in use.
+    pub fn normals(&self) -> &[Vec3] {
+        &self.normals
+    }
+
+    /// Texture coordinates (empty when the file has none).
+    pub fn uvs(&self) -> &[Vec2] {
+        &self.uvs
+    }
+
+    /// Tangents (empty when the file has none).
+    pub fn tangents(&self) -> &[Vec3] {
+        &self.tangents
+    }
+
+    /// Triangle indices, three per face.
+    pub fn indices(&self) -> &[u32] {
+        &self.indices
+    }
+
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    /// How many times the vertex buffer was uploaded (tests check nothing is re-sent per frame).
+    pub fn uploads(&self) -> u32 {
+        self.uploads
+    }
+}
+
+impl Drop for Mesh {
+    fn drop(&mut self) {
+        // SAFETY: the objects belong to this mesh and are not used after it.
+        unsafe {
+            self.gl.delete_vertex_array(self.vao);
+            self.gl.delete_buffer(self.vbo);
+            self.gl.delete_buffer(self.ebo);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interleaving_puts_each_attribute_in_its_slot() {
+        let v = interleave(&[Vec3::new(1.0, 2.0, 3.0)], &[Vec3::Z], &[Vec2::new(0.5, 0.25)], &[]);
+        assert_eq!(v, vec![1.0, 2.0, 3.0, 0.0, 0.0, 1.0, 0.5, 0.25, 0.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn merging_offsets_indices_and_drops_partial_normals() {
+        let part = |x: f32, normals: bool| MeshData {
+            name: "p".into(),
+            positions: vec![Vec3::new(x, 0.0, 0.0), Vec3::new(x, 1.0, 0.0), Vec3::new(x, 0.0, 1.0)],
+            normals: if normals { vec![Vec3::X; 3] } else { vec![] },
+            uvs: vec![Vec2::ONE; 3],
+            tangents: vec![],
+            bitangents: vec![],
+            indices: vec![0, 1, 2],
+            material_index: 0,
+        };
+        let model = ModelData {
+            path: "m.obj".into(),
+            meshes: vec![part(0.0, true), part(1.0, false)],
+            materials: vec![],
+            warnings: vec![],
+        };
+        let m = merge_meshes(&model);
+        assert_eq!(m.indices, vec![0, 1, 2, 3, 4, 5]);
+        assert_eq!(m.positions.len(), 6);
+        assert!(m.normals.is_empty());
+        assert_eq!(m.uvs.len(), 6);
+        assert_eq!(m.name, "m");
+    }
+}
