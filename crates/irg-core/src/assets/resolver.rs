@@ -109,9 +109,13 @@ impl Assets {
     }
 }
 
-/// The workspace root as seen when irg-core was compiled (`crates/irg-core/../..`).
+/// The workspace root as seen when irg-core was compiled: `crates/irg-core/../..`, with the `..`
+/// resolved so that paths printed from it read naturally.
 pub fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join("..").components().collect()
+    let mut root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    root.pop();
+    root.pop();
+    root
 }
 
 #[cfg(test)]
