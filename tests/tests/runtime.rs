@@ -19,7 +19,10 @@ impl Exercise for Corner {
     const SIZE: (u32, u32) = (64, 48);
 
     fn new(_ctx: &mut Ctx) -> anyhow::Result<Self> {
-        Ok(Corner { keys: Vec::new(), resized: None })
+        Ok(Corner {
+            keys: Vec::new(),
+            resized: None,
+        })
     }
 
     fn input(&mut self, _ctx: &mut Ctx, event: &Input) {
@@ -56,9 +59,15 @@ fn temp_dir(name: &str) -> PathBuf {
 
 #[test]
 fn screenshots_are_right_side_up() {
-    let Some(mut run) = testing::run::<Corner>(None, "") else { return };
+    let Some(mut run) = testing::run::<Corner>(None, "") else {
+        return;
+    };
     assert_eq!(run.pixel(2, 2), [255, 0, 0, 255], "top-left must be red");
-    assert_eq!(run.pixel(60, 44), [0, 0, 0, 255], "bottom-right must be black");
+    assert_eq!(
+        run.pixel(60, 44),
+        [0, 0, 0, 255],
+        "bottom-right must be black"
+    );
     // The PNG a script writes is the same picture.
     let png = std::env::temp_dir().join(format!("irg-corner-{}.png", std::process::id()));
     run.run.apply(&Step::Screenshot(png.clone())).unwrap();
@@ -70,8 +79,14 @@ fn screenshots_are_right_side_up() {
 
 #[test]
 fn scripts_reach_the_exercise_and_resize_the_target() {
-    let Some(run) = testing::run::<Corner>(None, "key a; key f1; down w; resize 100 20; frames 2") else { return };
-    assert_eq!(run.exercise().keys, vec![Key::Char('a'), Key::F(1), Key::Char('w')]);
+    let Some(run) = testing::run::<Corner>(None, "key a; key f1; down w; resize 100 20; frames 2")
+    else {
+        return;
+    };
+    assert_eq!(
+        run.exercise().keys,
+        vec![Key::Char('a'), Key::F(1), Key::Char('w')]
+    );
     assert_eq!(run.exercise().resized, Some((100, 20)));
     assert!(run.run.ctx().is_key_down(Key::Char('w')));
     assert_eq!(run.image.dimensions(), (100, 20));
@@ -83,11 +98,14 @@ fn scripts_reach_the_exercise_and_resize_the_target() {
 
 const VERT: &str = "#version 330 core\nlayout(location = 0) in vec3 p;\nvoid main() { gl_Position = vec4(p, 1.0); }\n";
 const FRAG_OK: &str = "#version 330 core\nout vec4 c;\nuniform vec3 u_color;\nvoid main() { c = vec4(u_color, 1.0); }\n";
-const FRAG_BROKEN: &str = "#version 330 core\nout vec4 c;\n\nvoid main() {\n    c = vec4(undeclared_thing, 1.0);\n}\n";
+const FRAG_BROKEN: &str =
+    "#version 330 core\nout vec4 c;\n\nvoid main() {\n    c = vec4(undeclared_thing, 1.0);\n}\n";
 
 #[test]
 fn shader_errors_name_the_file_and_the_line_and_reload_keeps_the_last_good_program() {
-    let Some(run) = testing::run::<Corner>(None, "") else { return };
+    let Some(run) = testing::run::<Corner>(None, "") else {
+        return;
+    };
     let gl = run.run.ctx().gl_rc().clone();
     let root = temp_dir("shader");
     std::fs::write(root.join("shaders/t/a.vert"), VERT).unwrap();
@@ -99,15 +117,25 @@ fn shader_errors_name_the_file_and_the_line_and_reload_keeps_the_last_good_progr
     let text = err.to_string();
     let file = root.join("shaders/t/bad.frag").display().to_string();
     assert!(matches!(err, ShaderError::Compile { .. }), "{text}");
-    assert!(text.contains(&format!("{file}:5")), "must name bad.frag line 5: {text}");
+    assert!(
+        text.contains(&format!("{file}:5")),
+        "must name bad.frag line 5: {text}"
+    );
 
     let shader = Shader::from_files(&gl, &assets, &["t/a.vert", "t/a.frag"]).unwrap();
     let good = shader.program();
     std::fs::write(root.join("shaders/t/a.frag"), FRAG_BROKEN).unwrap();
     let err = shader.reload().unwrap_err().to_string();
     assert!(err.contains(":5"), "{err}");
-    assert_eq!(shader.program(), good, "a failed reload must keep the last good program");
-    assert!(shader.location("u_color").is_some(), "the old program still works");
+    assert_eq!(
+        shader.program(),
+        good,
+        "a failed reload must keep the last good program"
+    );
+    assert!(
+        shader.location("u_color").is_some(),
+        "the old program still works"
+    );
     std::fs::write(root.join("shaders/t/a.frag"), FRAG_OK).unwrap();
     shader.reload().unwrap();
     assert_ne!(shader.program(), good);
@@ -117,21 +145,36 @@ fn shader_errors_name_the_file_and_the_line_and_reload_keeps_the_last_good_progr
 
 #[test]
 fn missing_shader_lists_the_paths_tried() {
-    let Some(run) = testing::run::<Corner>(None, "") else { return };
+    let Some(run) = testing::run::<Corner>(None, "") else {
+        return;
+    };
     let root = temp_dir("missing");
-    let err = Shader::from_files(run.run.ctx().gl_rc(), &Assets::with_root(&root), &["t/none.vert"]).unwrap_err();
+    let err = Shader::from_files(
+        run.run.ctx().gl_rc(),
+        &Assets::with_root(&root),
+        &["t/none.vert"],
+    )
+    .unwrap_err();
     let text = err.to_string();
-    assert!(text.contains(&root.join("shaders/t/none.vert").display().to_string()), "{text}");
+    assert!(
+        text.contains(&root.join("shaders/t/none.vert").display().to_string()),
+        "{text}"
+    );
 }
 
 #[test]
 fn linked_stages_must_agree() {
-    let Some(run) = testing::run::<Corner>(None, "") else { return };
+    let Some(run) = testing::run::<Corner>(None, "") else {
+        return;
+    };
     let vert = "#version 330 core\nout vec3 shared_value;\nvoid main() { shared_value = vec3(1.0); gl_Position = vec4(0.0); }\n";
     let frag_needs_input = "#version 330 core\nin vec4 shared_value;\nout vec4 c;\nvoid main() { c = shared_value; }\n";
     let err = Shader::from_sources(
         run.run.ctx().gl_rc(),
-        &[(irg_core::gl::ShaderStage::Vertex, "v", vert), (irg_core::gl::ShaderStage::Fragment, "f", frag_needs_input)],
+        &[
+            (irg_core::gl::ShaderStage::Vertex, "v", vert),
+            (irg_core::gl::ShaderStage::Fragment, "f", frag_needs_input),
+        ],
     )
     .unwrap_err();
     assert!(matches!(err, ShaderError::Link { .. }), "{err}");
@@ -152,7 +195,9 @@ impl Exercise for Broken {
 #[test]
 fn a_failing_exercise_is_an_error_not_a_panic() {
     match HeadlessRun::<Broken>::new(None, None) {
-        Err(irg_core::app::StartError::Exercise(e)) => assert!(e.to_string().contains("none.vert"), "{e}"),
+        Err(irg_core::app::StartError::Exercise(e)) => {
+            assert!(e.to_string().contains("none.vert"), "{e}")
+        }
         Err(e @ irg_core::app::StartError::NoOpenGl { .. }) => {
             assert!(std::env::var_os("CI").is_none(), "{e}");
         }
@@ -162,7 +207,9 @@ fn a_failing_exercise_is_an_error_not_a_panic() {
 
 #[test]
 fn gl_errors_are_counted() {
-    let Some(run) = testing::run::<Corner>(None, "") else { return };
+    let Some(run) = testing::run::<Corner>(None, "") else {
+        return;
+    };
     assert_eq!(run.gl_errors(), 0);
     // SAFETY: a deliberately invalid enum; GL reports it and changes nothing.
     unsafe { run.run.ctx().gl().enable(0xFFFF) };

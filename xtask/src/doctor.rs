@@ -39,14 +39,25 @@ const REQUIREMENTS: &[Requirement] = &[
     },
     Requirement {
         what: "libclang (russimp's bindgen at build time)",
-        files: &["libclang.so", "libclang-14.so.1", "libclang-15.so.1", "libclang-16.so.1"],
+        files: &[
+            "libclang.so",
+            "libclang-14.so.1",
+            "libclang-15.so.1",
+            "libclang-16.so.1",
+        ],
         debian: "libclang-dev",
         fedora: "clang-devel",
         arch: "clang",
     },
 ];
 
-const LIB_DIRS: &[&str] = &["/usr/lib/x86_64-linux-gnu", "/usr/lib/aarch64-linux-gnu", "/usr/lib64", "/usr/lib", "/usr/local/lib"];
+const LIB_DIRS: &[&str] = &[
+    "/usr/lib/x86_64-linux-gnu",
+    "/usr/lib/aarch64-linux-gnu",
+    "/usr/lib64",
+    "/usr/lib",
+    "/usr/local/lib",
+];
 
 fn found(files: &[&str]) -> bool {
     let in_dirs = |f: &str| LIB_DIRS.iter().any(|d| Path::new(d).join(f).exists());
@@ -65,13 +76,24 @@ pub fn run(root: &Path) -> Result<()> {
     println!("== OpenGL, headless (EGL) ==");
     match irg_core::app::describe_headless() {
         Ok(info) => {
-            println!("  version   {}\n  renderer  {}\n  GLSL      {}", info.version, info.renderer, info.glsl);
-            println!("  3.3 core: {}", if info.meets_requirement() { "yes" } else { "NO" });
+            println!(
+                "  version   {}\n  renderer  {}\n  GLSL      {}",
+                info.version, info.renderer, info.glsl
+            );
+            println!(
+                "  3.3 core: {}",
+                if info.meets_requirement() {
+                    "yes"
+                } else {
+                    "NO"
+                }
+            );
         }
         Err(e) => println!("  not available: {e}"),
     }
     println!("== OpenGL, in a window ==");
-    let display = std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some();
+    let display =
+        std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some();
     if !display && !cfg!(any(target_os = "windows", target_os = "macos")) {
         println!("  no display (DISPLAY / WAYLAND_DISPLAY unset): windowed runs need one, or `xvfb-run -a`");
     } else {
@@ -88,9 +110,14 @@ pub fn run(root: &Path) -> Result<()> {
             }
         }
         if !missing.is_empty() {
-            let list = |f: fn(&Requirement) -> &'static str| missing.iter().map(|r| f(r)).collect::<Vec<_>>().join(" ");
+            let list = |f: fn(&Requirement) -> &'static str| {
+                missing.iter().map(|r| f(r)).collect::<Vec<_>>().join(" ")
+            };
             println!("Install what is missing:");
-            println!("  Debian/Ubuntu: sudo apt-get install {}", list(|r| r.debian));
+            println!(
+                "  Debian/Ubuntu: sudo apt-get install {}",
+                list(|r| r.debian)
+            );
             println!("  Fedora:        sudo dnf install {}", list(|r| r.fedora));
             println!("  Arch:          sudo pacman -S {}", list(|r| r.arch));
         }
@@ -103,12 +130,17 @@ pub fn run(root: &Path) -> Result<()> {
 
 /// Opens the smallest exercise in a window for one frame and reports what the runtime logged.
 fn window_check(root: &Path) {
-    let exe = root.join("target/debug").join(format!("primjer-opengl{}", std::env::consts::EXE_SUFFIX));
+    let exe = root
+        .join("target/debug")
+        .join(format!("primjer-opengl{}", std::env::consts::EXE_SUFFIX));
     if !exe.exists() {
         println!("  build it first: cargo build -p primjer-opengl");
         return;
     }
-    let output = Command::new(&exe).args(["--frames", "1"]).env("RUST_LOG", "irg_core=info").output();
+    let output = Command::new(&exe)
+        .args(["--frames", "1"])
+        .env("RUST_LOG", "irg_core=info")
+        .output();
     match output {
         Ok(out) => {
             let text = String::from_utf8_lossy(&out.stderr);

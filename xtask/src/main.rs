@@ -57,7 +57,9 @@ fn cargo() -> Command {
 }
 
 fn run(mut command: Command) -> Result<()> {
-    let status = command.status().with_context(|| format!("cannot run {command:?}"))?;
+    let status = command
+        .status()
+        .with_context(|| format!("cannot run {command:?}"))?;
     if !status.success() {
         bail!("{command:?} failed ({status})");
     }
@@ -87,8 +89,9 @@ fn copy_dir(from: &Path, to: &Path) -> Result<()> {
         if entry.file_type()?.is_dir() {
             copy_dir(&entry.path(), &target)?;
         } else {
-            std::fs::copy(entry.path(), &target)
-                .with_context(|| format!("copying {} to {}", entry.path().display(), target.display()))?;
+            std::fs::copy(entry.path(), &target).with_context(|| {
+                format!("copying {} to {}", entry.path().display(), target.display())
+            })?;
         }
     }
     Ok(())
@@ -133,6 +136,14 @@ fn bench() -> Result<()> {
     criterion.args(["bench", "-p", "irg-core"]);
     run(criterion)?;
     let mut frames = cargo();
-    frames.args(["test", "--release", "--workspace", "--", "--ignored", "--nocapture", "frame_time"]);
+    frames.args([
+        "test",
+        "--release",
+        "--workspace",
+        "--",
+        "--ignored",
+        "--nocapture",
+        "frame_time",
+    ]);
     run(frames)
 }

@@ -81,7 +81,9 @@ pub fn run_with_model<E: Exercise>(
         !HOLDS_LOCK.with(|h| h.get()),
         "a TestRun is still alive on this thread: drop it before starting another run"
     );
-    let lock = GL_LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let lock = GL_LOCK
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
     HOLDS_LOCK.with(|h| h.set(true));
     let steps: Vec<Step> = parse_script(script).unwrap_or_else(|e| panic!("bad test script: {e}"));
     let mut run = match HeadlessRun::<E>::new(size, model.as_deref()) {
@@ -100,7 +102,11 @@ pub fn run_with_model<E: Exercise>(
     }
     run.frame();
     let image = run.screenshot();
-    Some(TestRun { run, image, _lock: lock })
+    Some(TestRun {
+        run,
+        image,
+        _lock: lock,
+    })
 }
 
 /// Per-channel tolerance and pixel budget of a golden comparison.
@@ -116,7 +122,10 @@ impl Default for Tolerance {
     /// Rasterisers differ in rounding at triangle edges; 8/255 and 0.5 % of the pixels absorbs
     /// that and still catches any real change of what is drawn.
     fn default() -> Self {
-        Tolerance { channel: 8, budget: 0.005 }
+        Tolerance {
+            channel: 8,
+            budget: 0.005,
+        }
     }
 }
 
@@ -133,9 +142,15 @@ pub fn assert_golden(name: &str, image: &RgbaImage, tolerance: Tolerance) {
     let reference = dir.join(format!("{name}.png"));
     let bless = std::env::var_os("IRG_BLESS").is_some_and(|v| v == "1");
     if bless {
-        assert!(std::env::var_os("CI").is_none(), "refusing to bless golden images under CI");
-        std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("cannot create {}: {e}", dir.display()));
-        image.save(&reference).unwrap_or_else(|e| panic!("cannot write {}: {e}", reference.display()));
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "refusing to bless golden images under CI"
+        );
+        std::fs::create_dir_all(&dir)
+            .unwrap_or_else(|e| panic!("cannot create {}: {e}", dir.display()));
+        image
+            .save(&reference)
+            .unwrap_or_else(|e| panic!("cannot write {}: {e}", reference.display()));
         eprintln!("blessed {}", reference.display());
         return;
     }
@@ -152,19 +167,36 @@ pub fn assert_golden(name: &str, image: &RgbaImage, tolerance: Tolerance) {
         let diff = dir.join(format!("{name}-diff.png"));
         let _ = image.save(&actual);
         let _ = diff_image(&expected, image).save(&diff);
-        panic!("{name}: {msg}\n  reference {}\n  actual    {}\n  diff      {}", reference.display(), actual.display(), diff.display());
+        panic!(
+            "{name}: {msg}\n  reference {}\n  actual    {}\n  diff      {}",
+            reference.display(),
+            actual.display(),
+            diff.display()
+        );
     }
 }
 
 /// Compares two images under a tolerance; `Err` says how they differ.
-pub fn compare(expected: &RgbaImage, actual: &RgbaImage, tolerance: Tolerance) -> Result<(), String> {
+pub fn compare(
+    expected: &RgbaImage,
+    actual: &RgbaImage,
+    tolerance: Tolerance,
+) -> Result<(), String> {
     if expected.dimensions() != actual.dimensions() {
-        return Err(format!("size {:?} differs from the reference {:?}", actual.dimensions(), expected.dimensions()));
+        return Err(format!(
+            "size {:?} differs from the reference {:?}",
+            actual.dimensions(),
+            expected.dimensions()
+        ));
     }
     let differing = expected
         .pixels()
         .zip(actual.pixels())
-        .filter(|(a, b)| a.0.iter().zip(b.0.iter()).any(|(x, y)| x.abs_diff(*y) > tolerance.channel))
+        .filter(|(a, b)| {
+            a.0.iter()
+                .zip(b.0.iter())
+                .any(|(x, y)| x.abs_diff(*y) > tolerance.channel)
+        })
         .count();
     let total = (expected.width() * expected.height()).max(1) as f64;
     if differing as f64 / total > tolerance.budget {
@@ -188,7 +220,10 @@ fn diff_image(a: &RgbaImage, b: &RgbaImage) -> RgbaImage {
 
 /// Whether two colours are within `tol` per channel (alpha ignored).
 pub fn near(a: [u8; 4], b: [u8; 4], tol: u8) -> bool {
-    a[..3].iter().zip(&b[..3]).all(|(x, y)| x.abs_diff(*y) <= tol)
+    a[..3]
+        .iter()
+        .zip(&b[..3])
+        .all(|(x, y)| x.abs_diff(*y) <= tol)
 }
 
 /// An `[f32; 3]` colour as the 8-bit value GL writes for it.
@@ -209,9 +244,19 @@ mod tests {
         assert!(compare(&a, &b, Tolerance::default()).is_ok());
         b.put_pixel(1, 0, Rgba([200, 100, 100, 255]));
         assert!(compare(&a, &b, Tolerance::default()).is_err());
-        assert!(compare(&a, &b, Tolerance { channel: 8, budget: 0.02 }).is_ok());
+        assert!(compare(
+            &a,
+            &b,
+            Tolerance {
+                channel: 8,
+                budget: 0.02
+            }
+        )
+        .is_ok());
         let c = RgbaImage::new(5, 5);
-        assert!(compare(&a, &c, Tolerance::default()).unwrap_err().contains("size"));
+        assert!(compare(&a, &c, Tolerance::default())
+            .unwrap_err()
+            .contains("size"));
     }
 
     #[test]

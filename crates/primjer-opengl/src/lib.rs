@@ -4,8 +4,8 @@
 
 use anyhow::Context as _;
 use irg_core::app::{Control, Ctx, Exercise, Input, Key};
-use irg_core::glam::{Mat4, Vec3};
 use irg_core::gl::{as_bytes, Shader, Viewport};
+use irg_core::glam::{Mat4, Vec3};
 use irg_core::glow::{self, HasContext};
 
 /// The clear colour of the template.
@@ -19,7 +19,12 @@ pub const PANELS: usize = 5;
 /// top-right, bottom-left, bottom-middle; the sixth cell (bottom-right) stays empty.
 pub fn grid_layout(width: u32, height: u32) -> [Viewport; PANELS] {
     let (w, h) = ((width / 3) as i32, (height / 2) as i32);
-    let cell = |col: i32, row_from_top: i32| Viewport { x: col * w, y: (1 - row_from_top) * h, width: w, height: h };
+    let cell = |col: i32, row_from_top: i32| Viewport {
+        x: col * w,
+        y: (1 - row_from_top) * h,
+        width: w,
+        height: h,
+    };
     [cell(0, 0), cell(1, 0), cell(2, 0), cell(0, 1), cell(1, 1)]
 }
 
@@ -58,14 +63,19 @@ pub fn instance_matrices() -> [Mat4; 16] {
     let steps = [-1.0f32, -0.5, 0.0, 0.5];
     std::array::from_fn(|k| {
         let (i, j) = (steps[k / 4], steps[k % 4]);
-        Mat4::from_translation(Vec3::new(j + 0.25, i + 0.25, 0.0)) * Mat4::from_scale(Vec3::splat(0.25))
+        Mat4::from_translation(Vec3::new(j + 0.25, i + 0.25, 0.0))
+            * Mat4::from_scale(Vec3::splat(0.25))
     })
 }
 
 /// Vertices of panel 3 (and 4): a big triangle split into four around an inner one.
-const POSITIONS_3: [f32; 18] = [-1.0, -1.0, 0.0, 1.0, -1.0, 0.0, 0.0, 1.0, 0.0, -0.4, -0.1, 0.0, 0.4, -0.1, 0.0, 0.0, -0.9, 0.0];
+const POSITIONS_3: [f32; 18] = [
+    -1.0, -1.0, 0.0, 1.0, -1.0, 0.0, 0.0, 1.0, 0.0, -0.4, -0.1, 0.0, 0.4, -0.1, 0.0, 0.0, -0.9, 0.0,
+];
 /// Red, green, blue, cyan, magenta, yellow.
-const COLORS_3: [f32; 18] = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 1.0, 0.0, 1.0, 1.0, 1.0, 0.0];
+const COLORS_3: [f32; 18] = [
+    1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 1.0, 0.0, 1.0, 1.0, 1.0, 0.0,
+];
 const INDICES_3: [u32; 12] = [0, 5, 3, 3, 5, 4, 5, 1, 4, 3, 4, 2];
 
 /// The example's GL objects and the layout switch.
@@ -94,7 +104,11 @@ impl PrimjerOpenGl {
 }
 
 /// Creates a buffer, fills it once (STATIC_DRAW: the data never changes) and leaves it bound.
-unsafe fn static_buffer(gl: &glow::Context, target: u32, bytes: &[u8]) -> anyhow::Result<glow::Buffer> {
+unsafe fn static_buffer(
+    gl: &glow::Context,
+    target: u32,
+    bytes: &[u8],
+) -> anyhow::Result<glow::Buffer> {
     let buffer = gl.create_buffer().map_err(anyhow::Error::msg)?;
     gl.bind_buffer(target, Some(buffer));
     gl.buffer_data_u8_slice(target, bytes, glow::STATIC_DRAW);
@@ -116,10 +130,22 @@ impl Exercise for PrimjerOpenGl {
     }];
 
     fn new(ctx: &mut Ctx) -> anyhow::Result<Self> {
-        let uniform_color = ctx.load_shader(&["primjer-opengl/uniform_color.vert", "primjer-opengl/uniform_color.frag"])?;
-        let vertex_color = ctx.load_shader(&["primjer-opengl/vertex_color.vert", "primjer-opengl/vertex_color.frag"])?;
-        let uniform_matrix = ctx.load_shader(&["primjer-opengl/uniform_matrix.vert", "primjer-opengl/vertex_color.frag"])?;
-        let instanced = ctx.load_shader(&["primjer-opengl/instanced.vert", "primjer-opengl/vertex_color.frag"])?;
+        let uniform_color = ctx.load_shader(&[
+            "primjer-opengl/uniform_color.vert",
+            "primjer-opengl/uniform_color.frag",
+        ])?;
+        let vertex_color = ctx.load_shader(&[
+            "primjer-opengl/vertex_color.vert",
+            "primjer-opengl/vertex_color.frag",
+        ])?;
+        let uniform_matrix = ctx.load_shader(&[
+            "primjer-opengl/uniform_matrix.vert",
+            "primjer-opengl/vertex_color.frag",
+        ])?;
+        let instanced = ctx.load_shader(&[
+            "primjer-opengl/instanced.vert",
+            "primjer-opengl/vertex_color.frag",
+        ])?;
         let gl = ctx.gl();
         // SAFETY: every object is created on the current context and configured before use.
         unsafe {
@@ -187,7 +213,14 @@ impl Exercise for PrimjerOpenGl {
     fn input(&mut self, _ctx: &mut Ctx, event: &Input) {
         if *event == Input::KeyPress(Key::Char('t')) {
             self.tiled = !self.tiled;
-            println!("layout: {}", if self.tiled { "square tiling (lab 5)" } else { "2 x 3 grid" });
+            println!(
+                "layout: {}",
+                if self.tiled {
+                    "square tiling (lab 5)"
+                } else {
+                    "2 x 3 grid"
+                }
+            );
         }
     }
 
@@ -201,7 +234,8 @@ impl Exercise for PrimjerOpenGl {
 
             panels[0].apply(gl);
             self.uniform_color.bind();
-            self.uniform_color.set_vec3("u_color", Vec3::from(PANEL1_COLOR));
+            self.uniform_color
+                .set_vec3("u_color", Vec3::from(PANEL1_COLOR));
             gl.bind_vertex_array(Some(self.vao_triangle));
             gl.draw_arrays(glow::TRIANGLES, 0, 3);
 
@@ -212,19 +246,35 @@ impl Exercise for PrimjerOpenGl {
 
             panels[2].apply(gl);
             gl.bind_vertex_array(Some(self.vao_indexed));
-            gl.draw_elements(glow::TRIANGLES, INDICES_3.len() as i32, glow::UNSIGNED_INT, 0);
+            gl.draw_elements(
+                glow::TRIANGLES,
+                INDICES_3.len() as i32,
+                glow::UNSIGNED_INT,
+                0,
+            );
 
             panels[3].apply(gl);
             self.uniform_matrix.bind();
             for m in instance_matrices() {
                 self.uniform_matrix.set_mat4("u_model", &m);
-                gl.draw_elements(glow::TRIANGLES, INDICES_3.len() as i32, glow::UNSIGNED_INT, 0);
+                gl.draw_elements(
+                    glow::TRIANGLES,
+                    INDICES_3.len() as i32,
+                    glow::UNSIGNED_INT,
+                    0,
+                );
             }
 
             panels[4].apply(gl);
             self.instanced.bind();
             gl.bind_vertex_array(Some(self.vao_instanced));
-            gl.draw_elements_instanced(glow::TRIANGLES, INDICES_3.len() as i32, glow::UNSIGNED_INT, 0, 16);
+            gl.draw_elements_instanced(
+                glow::TRIANGLES,
+                INDICES_3.len() as i32,
+                glow::UNSIGNED_INT,
+                0,
+                16,
+            );
             gl.bind_vertex_array(None);
         }
     }
@@ -237,29 +287,72 @@ mod tests {
     #[test]
     fn grid_leaves_the_bottom_right_cell_empty() {
         let g = grid_layout(900, 600);
-        assert_eq!(g[0], Viewport { x: 0, y: 300, width: 300, height: 300 });
-        assert_eq!(g[2], Viewport { x: 600, y: 300, width: 300, height: 300 });
-        assert_eq!(g[4], Viewport { x: 300, y: 0, width: 300, height: 300 });
+        assert_eq!(
+            g[0],
+            Viewport {
+                x: 0,
+                y: 300,
+                width: 300,
+                height: 300
+            }
+        );
+        assert_eq!(
+            g[2],
+            Viewport {
+                x: 600,
+                y: 300,
+                width: 300,
+                height: 300
+            }
+        );
+        assert_eq!(
+            g[4],
+            Viewport {
+                x: 300,
+                y: 0,
+                width: 300,
+                height: 300
+            }
+        );
         assert!(g.iter().all(|v| !(v.x == 600 && v.y == 0)));
     }
 
     #[test]
     fn tiling_is_square_and_largest_for_the_window() {
-        for (w, h) in [(900, 600), (600, 900), (1500, 300), (300, 1500), (1000, 1000), (37, 999), (1, 1)] {
+        for (w, h) in [
+            (900, 600),
+            (600, 900),
+            (1500, 300),
+            (300, 1500),
+            (1000, 1000),
+            (37, 999),
+            (1, 1),
+        ] {
             let t = square_tiling(5, w, h);
             assert_eq!(t.len(), 5);
             let side = t[0].width;
-            assert!(t.iter().all(|v| v.width == side && v.height == side), "{w}x{h}: {t:?}");
+            assert!(
+                t.iter().all(|v| v.width == side && v.height == side),
+                "{w}x{h}: {t:?}"
+            );
             // Inside the window and not overlapping.
             for (i, a) in t.iter().enumerate() {
-                assert!(a.x >= 0 && a.y >= 0 && a.x + a.width <= w as i32 && a.y + a.height <= h as i32);
+                assert!(
+                    a.x >= 0 && a.y >= 0 && a.x + a.width <= w as i32 && a.y + a.height <= h as i32
+                );
                 for b in &t[i + 1..] {
-                    let apart = a.x + a.width <= b.x || b.x + b.width <= a.x || a.y + a.height <= b.y || b.y + b.height <= a.y;
+                    let apart = a.x + a.width <= b.x
+                        || b.x + b.width <= a.x
+                        || a.y + a.height <= b.y
+                        || b.y + b.height <= a.y;
                     assert!(apart || side == 0, "{a:?} overlaps {b:?}");
                 }
             }
             // No other arrangement gives bigger squares.
-            let best = (1..=5u32).map(|c| (w / c).min(h / 5u32.div_ceil(c))).max().unwrap();
+            let best = (1..=5u32)
+                .map(|c| (w / c).min(h / 5u32.div_ceil(c)))
+                .max()
+                .unwrap();
             assert_eq!(side as u32, best, "{w}x{h}");
         }
         // A wide window puts all five in one row, a tall one in one column.

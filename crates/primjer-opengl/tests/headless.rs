@@ -7,13 +7,19 @@ const SIZE: (u32, u32) = (900, 600);
 
 #[test]
 fn panels_show_what_the_template_draws() {
-    let Some(run) = testing::run::<PrimjerOpenGl>(Some(SIZE), "") else { return };
+    let Some(run) = testing::run::<PrimjerOpenGl>(Some(SIZE), "") else {
+        return;
+    };
     let grid = grid_layout(SIZE.0, SIZE.1);
     let h = SIZE.1;
 
     // Panel 1: the uniform colour at the triangle's centre.
     let (x, y) = grid[0].centre_in_image(h);
-    assert!(near(run.pixel(x, y), rgb8(PANEL1_COLOR), 1), "{:?}", run.pixel(x, y));
+    assert!(
+        near(run.pixel(x, y), rgb8(PANEL1_COLOR), 1),
+        "{:?}",
+        run.pixel(x, y)
+    );
 
     // Panel 2: red, green and blue near the three corners.
     let v = grid[1];
@@ -23,17 +29,32 @@ fn panels_show_what_the_template_draws() {
         run.pixel(px, py)
     };
     let (bl, br, top) = (at(0.03, 0.01), at(0.97, 0.01), at(0.5, 0.97));
-    assert!(bl[0] > 200 && bl[1] < 40 && bl[2] < 40, "bottom-left {bl:?}");
-    assert!(br[1] > 200 && br[0] < 40 && br[2] < 40, "bottom-right {br:?}");
+    assert!(
+        bl[0] > 200 && bl[1] < 40 && bl[2] < 40,
+        "bottom-left {bl:?}"
+    );
+    assert!(
+        br[1] > 200 && br[0] < 40 && br[2] < 40,
+        "bottom-right {br:?}"
+    );
     assert!(top[2] > 200 && top[0] < 40 && top[1] < 40, "top {top:?}");
 
     // The empty sixth cell is the clear colour everywhere.
-    let empty = irg_core::gl::Viewport { x: 600, y: 0, width: 300, height: 300 };
+    let empty = irg_core::gl::Viewport {
+        x: 600,
+        y: 0,
+        width: 300,
+        height: 300,
+    };
     let clear = rgb8(CLEAR);
     for py in 0..h {
         for px in 0..SIZE.0 {
             if empty.contains_image_pixel(px, py, h) {
-                assert!(near(run.pixel(px, py), clear, 1), "({px},{py}) {:?}", run.pixel(px, py));
+                assert!(
+                    near(run.pixel(px, py), clear, 1),
+                    "({px},{py}) {:?}",
+                    run.pixel(px, py)
+                );
             }
         }
     }
@@ -42,11 +63,20 @@ fn panels_show_what_the_template_draws() {
 
 #[test]
 fn uniform_loop_and_instancing_draw_the_same_picture() {
-    let Some(run) = testing::run::<PrimjerOpenGl>(Some(SIZE), "") else { return };
+    let Some(run) = testing::run::<PrimjerOpenGl>(Some(SIZE), "") else {
+        return;
+    };
     let grid = grid_layout(SIZE.0, SIZE.1);
     let crop = |v: irg_core::gl::Viewport| {
         let top = SIZE.1 as i32 - v.y - v.height;
-        image::imageops::crop_imm(&run.image, v.x as u32, top as u32, v.width as u32, v.height as u32).to_image()
+        image::imageops::crop_imm(
+            &run.image,
+            v.x as u32,
+            top as u32,
+            v.width as u32,
+            v.height as u32,
+        )
+        .to_image()
     };
     let (a, b) = (crop(grid[3]), crop(grid[4]));
     let clear = rgb8(CLEAR);
@@ -56,14 +86,27 @@ fn uniform_loop_and_instancing_draw_the_same_picture() {
     // not translation invariant to the last bit.
     for (i, (p, q)) in a.pixels().zip(b.pixels()).enumerate() {
         let (x, y) = (i as u32 % a.width(), i as u32 / a.width());
-        assert_eq!(p.0 == clear, q.0 == clear, "coverage differs at ({x},{y}): {:?} vs {:?}", p.0, q.0);
-        assert!(near(p.0, q.0, 2), "colour differs at ({x},{y}): {:?} vs {:?}", p.0, q.0);
+        assert_eq!(
+            p.0 == clear,
+            q.0 == clear,
+            "coverage differs at ({x},{y}): {:?} vs {:?}",
+            p.0,
+            q.0
+        );
+        assert!(
+            near(p.0, q.0, 2),
+            "colour differs at ({x},{y}): {:?} vs {:?}",
+            p.0,
+            q.0
+        );
     }
 }
 
 #[test]
 fn key_t_tiles_with_square_viewports() {
-    let Some(mut run) = testing::run::<PrimjerOpenGl>(Some((1200, 300)), "key t") else { return };
+    let Some(mut run) = testing::run::<PrimjerOpenGl>(Some((1200, 300)), "key t") else {
+        return;
+    };
     assert!(run.exercise().tiled);
     let tiles = square_tiling(5, 1200, 300);
     assert!(tiles.iter().all(|t| t.width == t.height && t.width == 240));
@@ -84,7 +127,9 @@ fn key_t_tiles_with_square_viewports() {
 #[test]
 fn golden_image() {
     for (name, script) in [("primjer-opengl", ""), ("primjer-opengl-tiled", "key t")] {
-        let Some(run) = testing::run::<PrimjerOpenGl>(Some(SIZE), script) else { return };
+        let Some(run) = testing::run::<PrimjerOpenGl>(Some(SIZE), script) else {
+            return;
+        };
         assert_golden(name, &run.image, Tolerance::default());
     }
 }

@@ -38,7 +38,9 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let side = |v: &str| -> Result<u32, String> {
         match v.trim().parse::<u32>() {
             Ok(n) if (1..=16384).contains(&n) => Ok(n),
-            _ => Err(format!("`{s}`: each side must be a whole number from 1 to 16384")),
+            _ => Err(format!(
+                "`{s}`: each side must be a whole number from 1 to 16384"
+            )),
         }
     };
     Ok((side(w)?, side(h)?))
@@ -47,7 +49,9 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
 impl Args {
     /// The input script's steps, reading `@FILE` when given.
     pub fn script(&self) -> Result<Vec<Step>, String> {
-        let Some(input) = &self.input else { return Ok(Vec::new()) };
+        let Some(input) = &self.input else {
+            return Ok(Vec::new());
+        };
         let text = match input.strip_prefix('@') {
             Some(file) => std::fs::read_to_string(file)
                 .map_err(|e| format!("cannot read input script `{file}`: {e}"))?,
@@ -74,7 +78,17 @@ mod tests {
     #[test]
     fn full_command_line() {
         let a = Args::try_parse_from([
-            "x", "m.obj", "--headless", "--size", "320x200", "--frames", "3", "--input", "key a", "--screenshot", "o.png",
+            "x",
+            "m.obj",
+            "--headless",
+            "--size",
+            "320x200",
+            "--frames",
+            "3",
+            "--input",
+            "key a",
+            "--screenshot",
+            "o.png",
         ])
         .unwrap();
         assert_eq!(a.model, Some(PathBuf::from("m.obj")));

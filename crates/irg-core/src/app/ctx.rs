@@ -143,7 +143,10 @@ impl Ctx {
     /// coordinates: x right, y up, both in [-1, 1] across the drawable.
     pub fn window_to_ndc(&self, x: f64, y: f64) -> Vec2 {
         let (w, h) = (self.size.0.max(1) as f64, self.size.1.max(1) as f64);
-        Vec2::new((2.0 * (x + 0.5) / w - 1.0) as f32, (1.0 - 2.0 * (y + 0.5) / h) as f32)
+        Vec2::new(
+            (2.0 * (x + 0.5) / w - 1.0) as f32,
+            (1.0 - 2.0 * (y + 0.5) / h) as f32,
+        )
     }
 
     /// Binds the screen (the window, or the offscreen target of a headless run) and sets the
@@ -152,7 +155,8 @@ impl Ctx {
         // SAFETY: binds either the default framebuffer or our live offscreen target.
         unsafe {
             self.gl.bind_framebuffer(glow::FRAMEBUFFER, self.screen);
-            self.gl.viewport(0, 0, self.size.0 as i32, self.size.1 as i32);
+            self.gl
+                .viewport(0, 0, self.size.0 as i32, self.size.1 as i32);
         }
     }
 
@@ -199,7 +203,9 @@ impl Ctx {
             Input::KeyRelease(k) => {
                 self.keys_down.remove(k);
             }
-            Input::CursorMoved { x, y } | Input::MousePress { x, y, .. } | Input::MouseRelease { x, y, .. } => {
+            Input::CursorMoved { x, y }
+            | Input::MousePress { x, y, .. }
+            | Input::MouseRelease { x, y, .. } => {
                 self.cursor = Some((*x, *y));
             }
             Input::Resized { width, height } => self.size = (*width, *height),

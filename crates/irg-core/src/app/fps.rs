@@ -17,7 +17,11 @@ impl Default for FpsCounter {
 impl FpsCounter {
     /// Starts counting now.
     pub fn new() -> Self {
-        FpsCounter { window_start: Instant::now(), frames: 0, busy: Duration::ZERO }
+        FpsCounter {
+            window_start: Instant::now(),
+            frames: 0,
+            busy: Duration::ZERO,
+        }
     }
 
     /// Records one frame that took `work` to draw. Once a second has passed, returns the frames per
@@ -31,7 +35,11 @@ impl FpsCounter {
         }
         let fps = self.frames as f64 / elapsed.as_secs_f64();
         let ms = self.busy.as_secs_f64() * 1000.0 / self.frames as f64;
-        *self = FpsCounter { window_start: now, frames: 0, busy: Duration::ZERO };
+        *self = FpsCounter {
+            window_start: now,
+            frames: 0,
+            busy: Duration::ZERO,
+        };
         Some((fps, ms))
     }
 }
@@ -43,13 +51,29 @@ mod tests {
     #[test]
     fn reports_once_per_second() {
         let start = Instant::now();
-        let mut f = FpsCounter { window_start: start, frames: 0, busy: Duration::ZERO };
+        let mut f = FpsCounter {
+            window_start: start,
+            frames: 0,
+            busy: Duration::ZERO,
+        };
         for i in 1..60 {
-            assert!(f.frame(start + Duration::from_millis(i * 16), Duration::from_millis(2)).is_none());
+            assert!(f
+                .frame(
+                    start + Duration::from_millis(i * 16),
+                    Duration::from_millis(2)
+                )
+                .is_none());
         }
-        let (fps, ms) = f.frame(start + Duration::from_millis(1000), Duration::from_millis(2)).unwrap();
+        let (fps, ms) = f
+            .frame(
+                start + Duration::from_millis(1000),
+                Duration::from_millis(2),
+            )
+            .unwrap();
         assert!((fps - 60.0).abs() < 1e-9, "{fps}");
         assert!((ms - 2.0).abs() < 1e-9, "{ms}");
-        assert!(f.frame(start + Duration::from_millis(1016), Duration::ZERO).is_none());
+        assert!(f
+            .frame(start + Duration::from_millis(1016), Duration::ZERO)
+            .is_none());
     }
 }

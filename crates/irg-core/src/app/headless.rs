@@ -5,9 +5,9 @@ use std::path::Path;
 use std::rc::Rc;
 
 use anyhow::Context as _;
-use glutin::api::egl::{device::Device, display::Display};
-use glutin::config::{Api, ConfigTemplateBuilder, ConfigSurfaceTypes};
 use glutin::api::egl::context::PossiblyCurrentContext;
+use glutin::api::egl::{device::Device, display::Display};
+use glutin::config::{Api, ConfigSurfaceTypes, ConfigTemplateBuilder};
 use glutin::context::{ContextApi, ContextAttributesBuilder, GlProfile, Version};
 use glutin::display::GlDisplay;
 
@@ -55,7 +55,10 @@ impl HeadlessGl {
                 }
             }
         }
-        Err(no_egl("cannot create a headless OpenGL 3.3 core context", last_error))
+        Err(no_egl(
+            "cannot create a headless OpenGL 3.3 core context",
+            last_error,
+        ))
     }
 
     fn on_device(device: &Device) -> Result<Self, String> {
@@ -81,14 +84,21 @@ impl HeadlessGl {
             .make_current_surfaceless()
             .map_err(|e| e.to_string())?;
         // SAFETY: the context is current on this thread; symbols come from its own display.
-        let gl = unsafe {
-            glow::Context::from_loader_function_cstr(|s| display.get_proc_address(s))
-        };
+        let gl =
+            unsafe { glow::Context::from_loader_function_cstr(|s| display.get_proc_address(s)) };
         let info = GlInfo::query(&gl);
         if !info.meets_requirement() {
-            return Err(format!("the device offers OpenGL {} ({}), 3.3 is needed", info.version, info.renderer));
+            return Err(format!(
+                "the device offers OpenGL {} ({}), 3.3 is needed",
+                info.version, info.renderer
+            ));
         }
-        Ok(HeadlessGl { gl, info, context, _display: display })
+        Ok(HeadlessGl {
+            gl,
+            info,
+            context,
+            _display: display,
+        })
     }
 }
 
@@ -114,11 +124,17 @@ impl<E: Exercise> HeadlessRun<E> {
     /// Creates the context and the exercise at `size` (the exercise's default when `None`).
     pub fn new(size: Option<(u32, u32)>, model: Option<&Path>) -> Result<Self, StartError> {
         let size = size.unwrap_or(E::SIZE);
-        let HeadlessGl { mut gl, context, _display, .. } = HeadlessGl::new()?;
+        let HeadlessGl {
+            mut gl,
+            context,
+            _display,
+            ..
+        } = HeadlessGl::new()?;
         let errors = GlErrorCounter::default();
         errors.install(&mut gl);
         let gl = Rc::new(gl);
-        let target = OffscreenTarget::new(&gl, size).map_err(|e| no_egl("offscreen framebuffer", e))?;
+        let target =
+            OffscreenTarget::new(&gl, size).map_err(|e| no_egl("offscreen framebuffer", e))?;
         let assets = Assets::locate().map_err(|e| StartError::Exercise(e.into()))?;
         let mut ctx = Ctx::new(
             Rc::clone(&gl),
@@ -136,7 +152,10 @@ impl<E: Exercise> HeadlessRun<E> {
             target: Some(target),
             frames: 0,
             gl_holder: gl,
-            _egl: HeadlessGlHandle { _context: context, _display },
+            _egl: HeadlessGlHandle {
+                _context: context,
+                _display,
+            },
         })
     }
 
@@ -195,7 +214,10 @@ impl<E: Exercise> HeadlessRun<E> {
         // SAFETY: binds our own live target for reading.
         unsafe {
             use glow::HasContext;
-            self.gl_holder.bind_framebuffer(glow::READ_FRAMEBUFFER, self.target.as_ref().map(|t| t.framebuffer()));
+            self.gl_holder.bind_framebuffer(
+                glow::READ_FRAMEBUFFER,
+                self.target.as_ref().map(|t| t.framebuffer()),
+            );
         }
         read_pixels_rgba(&self.gl_holder, self.ctx.size())
     }

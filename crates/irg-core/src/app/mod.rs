@@ -32,9 +32,18 @@ pub struct Control {
 
 /// Controls every windowed run has, listed after the exercise's own.
 pub const COMMON_CONTROLS: &[Control] = &[
-    Control { keys: "Esc", action: "quit" },
-    Control { keys: "F1", action: "print the controls" },
-    Control { keys: "F12", action: "save a screenshot (PNG in the working directory)" },
+    Control {
+        keys: "Esc",
+        action: "quit",
+    },
+    Control {
+        keys: "F1",
+        action: "print the controls",
+    },
+    Control {
+        keys: "F12",
+        action: "save a screenshot (PNG in the working directory)",
+    },
 ];
 
 /// An exercise: what each lab implements. Only [`Exercise::new`] and [`Exercise::render`] are
@@ -106,8 +115,13 @@ pub struct RunOptions {
 pub fn run<E: Exercise>() -> ExitCode {
     init_logging();
     use clap::{CommandFactory, FromArgMatches};
-    let command = Args::command().name(E::TITLE).after_help(controls_text::<E>());
-    let args = match command.try_get_matches().and_then(|m| Args::from_arg_matches(&m)) {
+    let command = Args::command()
+        .name(E::TITLE)
+        .after_help(controls_text::<E>());
+    let args = match command
+        .try_get_matches()
+        .and_then(|m| Args::from_arg_matches(&m))
+    {
         Ok(a) => a,
         // clap prints help (exit 0) and usage errors (exit 2) itself.
         Err(e) => e.exit(),
@@ -153,6 +167,8 @@ pub(crate) fn save_png(image: &image::RgbaImage, path: &std::path::Path) -> anyh
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
-    image.save(path).with_context(|| format!("cannot write screenshot {}", path.display()))?;
+    image
+        .save(path)
+        .with_context(|| format!("cannot write screenshot {}", path.display()))?;
     Ok(())
 }

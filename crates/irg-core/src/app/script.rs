@@ -34,9 +34,16 @@ pub struct ScriptError {
 /// (after a cursor move there, as a real mouse would report); `key` a press and a release.
 pub fn parse_script(text: &str) -> Result<Vec<Step>, ScriptError> {
     let mut steps = Vec::new();
-    let commands = text.split([';', '\n']).map(str::trim).filter(|c| !c.is_empty() && !c.starts_with('#'));
+    let commands = text
+        .split([';', '\n'])
+        .map(str::trim)
+        .filter(|c| !c.is_empty() && !c.starts_with('#'));
     for (i, command) in commands.enumerate() {
-        let err = |problem: &str| ScriptError { index: i + 1, command: command.to_string(), problem: problem.to_string() };
+        let err = |problem: &str| ScriptError {
+            index: i + 1,
+            command: command.to_string(),
+            problem: problem.to_string(),
+        };
         let words: Vec<&str> = command.split_whitespace().collect();
         let args = &words[1..];
         let num = |s: &str| s.parse::<f64>().ok().filter(|v| v.is_finite());
@@ -130,9 +137,30 @@ mod tests {
         use Input::*;
         use MouseButton::*;
         assert_eq!(s[0], Step::Event(CursorMoved { x: 10.0, y: 20.0 }));
-        assert_eq!(s[1], Step::Event(MousePress { button: Left, x: 10.0, y: 20.0 }));
-        assert_eq!(s[2], Step::Event(MouseRelease { button: Left, x: 10.0, y: 20.0 }));
-        assert_eq!(s[4], Step::Event(MousePress { button: Right, x: 1.0, y: 2.0 }));
+        assert_eq!(
+            s[1],
+            Step::Event(MousePress {
+                button: Left,
+                x: 10.0,
+                y: 20.0
+            })
+        );
+        assert_eq!(
+            s[2],
+            Step::Event(MouseRelease {
+                button: Left,
+                x: 10.0,
+                y: 20.0
+            })
+        );
+        assert_eq!(
+            s[4],
+            Step::Event(MousePress {
+                button: Right,
+                x: 1.0,
+                y: 2.0
+            })
+        );
         assert_eq!(s[6], Step::Event(CursorMoved { x: 3.0, y: 4.0 }));
         assert_eq!(s[7], Step::Event(MouseMotion { dx: -5.0, dy: 6.5 }));
         assert_eq!(s[8], Step::Event(KeyPress(Key::Char('a'))));
@@ -146,7 +174,14 @@ mod tests {
         assert_eq!(s[19], Step::Resize(640, 480));
         assert_eq!(s[20], Step::Screenshot(PathBuf::from("out.png")));
         assert_eq!(s[21], Step::Event(Scroll { dy: 1.0 }));
-        assert_eq!(s[23], Step::Event(MousePress { button: Middle, x: 0.0, y: 0.0 }));
+        assert_eq!(
+            s[23],
+            Step::Event(MousePress {
+                button: Middle,
+                x: 0.0,
+                y: 0.0
+            })
+        );
         assert_eq!(s[25], Step::Event(KeyPress(Key::Escape)));
         assert_eq!(s[27], Step::Event(KeyPress(Key::Left)));
         assert_eq!(s[29], Step::Event(KeyPress(Key::Char('7'))));

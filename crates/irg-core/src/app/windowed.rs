@@ -10,7 +10,9 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
 use glutin::config::{Config, ConfigTemplateBuilder, GlConfig};
-use glutin::context::{ContextApi, ContextAttributesBuilder, GlProfile, PossiblyCurrentContext, Version};
+use glutin::context::{
+    ContextApi, ContextAttributesBuilder, GlProfile, PossiblyCurrentContext, Version,
+};
 use glutin::display::{GetGlDisplay, GlDisplay};
 use glutin::prelude::*;
 use glutin::surface::{Surface, SwapInterval, WindowSurface};
@@ -72,11 +74,13 @@ struct App<E: Exercise> {
 
 /// Opens the window and runs the exercise until it is closed (or `--frames` are drawn).
 pub(crate) fn run<E: Exercise>(options: RunOptions) -> anyhow::Result<()> {
-    let event_loop = EventLoop::<UserEvent>::with_user_event().build().map_err(|e| StartError::NoOpenGl {
-        what: "cannot open a window".into(),
-        detail: e.to_string(),
-        how: "is a display running? On a machine without one, use --headless or xvfb-run",
-    })?;
+    let event_loop = EventLoop::<UserEvent>::with_user_event()
+        .build()
+        .map_err(|e| StartError::NoOpenGl {
+            what: "cannot open a window".into(),
+            detail: e.to_string(),
+            how: "is a display running? On a machine without one, use --headless or xvfb-run",
+        })?;
     let mut app = App::<E> {
         script: options.steps.iter().cloned().collect(),
         frames_left: options.frames,
@@ -114,18 +118,23 @@ impl<E: Exercise> App<E> {
             .with_title(E::TITLE)
             .with_inner_size(LogicalSize::new(size.0, size.1))
             .with_resizable(true);
-        let template = ConfigTemplateBuilder::new().with_depth_size(24).with_stencil_size(8);
+        let template = ConfigTemplateBuilder::new()
+            .with_depth_size(24)
+            .with_stencil_size(8);
         let (window, config) = DisplayBuilder::new()
             .with_window_attributes(Some(attributes))
             .build(event_loop, template, pick_config)
             .map_err(|e| no_gl("no OpenGL configuration with a depth buffer", e))?;
-        let window = window.ok_or_else(|| no_gl("cannot create the window", "no window returned"))?;
+        let window =
+            window.ok_or_else(|| no_gl("cannot create the window", "no window returned"))?;
         let display = config.display();
         let context_attributes = ContextAttributesBuilder::new()
             .with_profile(GlProfile::Core)
             .with_context_api(ContextApi::OpenGl(Some(Version::new(3, 3))))
             .with_debug(cfg!(debug_assertions))
-            .build(Some(raw_window_handle::HasWindowHandle::window_handle(&window)?.as_raw()));
+            .build(Some(
+                raw_window_handle::HasWindowHandle::window_handle(&window)?.as_raw(),
+            ));
         // SAFETY: the config and the window handle belong to this display.
         let not_current = unsafe { display.create_context(&config, &context_attributes) }
             .map_err(|e| no_gl("cannot create an OpenGL 3.3 core context", e))?;
@@ -135,12 +144,15 @@ impl<E: Exercise> App<E> {
         // SAFETY: as above.
         let surface = unsafe { display.create_window_surface(&config, &surface_attributes) }
             .map_err(|e| no_gl("cannot create the window surface", e))?;
-        let context = not_current.make_current(&surface).map_err(|e| no_gl("make current", e))?;
+        let context = not_current
+            .make_current(&surface)
+            .map_err(|e| no_gl("make current", e))?;
         if let Err(e) = surface.set_swap_interval(&context, SwapInterval::Wait(NonZeroU32::MIN)) {
             log::debug!("vsync not available: {e}");
         }
         // SAFETY: the context is current; symbols come from its display.
-        let mut gl = unsafe { glow::Context::from_loader_function_cstr(|s| display.get_proc_address(s)) };
+        let mut gl =
+            unsafe { glow::Context::from_loader_function_cstr(|s| display.get_proc_address(s)) };
         let info = GlInfo::query(&gl);
         if !info.meets_requirement() {
             return Err(no_gl(
@@ -170,7 +182,13 @@ impl<E: Exercise> App<E> {
         );
         ctx.begin_frame();
         let exercise = E::new(&mut ctx).map_err(StartError::Exercise)?;
-        Ok(Live { exercise, ctx, surface, context, window })
+        Ok(Live {
+            exercise,
+            ctx,
+            surface,
+            context,
+            window,
+        })
     }
 
     fn send(&mut self, event: Input) {
@@ -198,7 +216,9 @@ impl<E: Exercise> App<E> {
     /// Feeds script steps up to the next `frames N`.
     fn run_script(&mut self, event_loop: &ActiveEventLoop) {
         while self.wait_frames == 0 {
-            let Some(step) = self.script.pop_front() else { break };
+            let Some(step) = self.script.pop_front() else {
+                break;
+            };
             match step {
                 Step::Event(e) => self.send(e),
                 Step::Frames(n) => self.wait_frames = n,
@@ -217,7 +237,9 @@ impl<E: Exercise> App<E> {
     }
 
     fn capture(&mut self, path: &std::path::Path) -> anyhow::Result<()> {
-        let Some(live) = self.live.as_mut() else { return Ok(()) };
+        let Some(live) = self.live.as_mut() else {
+            return Ok(());
+        };
         live.ctx.begin_frame();
         live.exercise.render(&mut live.ctx);
         let image = read_pixels_rgba(live.ctx.gl(), live.ctx.size());
@@ -238,7 +260,9 @@ impl<E: Exercise> App<E> {
             return;
         }
         self.run_script(event_loop);
-        let Some(live) = self.live.as_mut() else { return };
+        let Some(live) = self.live.as_mut() else {
+            return;
+        };
         let start = Instant::now();
         // Real time, clamped so a stall (a dragged window, a breakpoint) does not fling the camera.
         let dt = start.duration_since(self.last_frame).as_secs_f32().min(0.1);
@@ -264,7 +288,8 @@ impl<E: Exercise> App<E> {
             return self.fail(event_loop, anyhow::anyhow!("swap buffers: {e}"));
         }
         if let Some((fps, ms)) = self.fps.frame(Instant::now(), start.elapsed()) {
-            live.window.set_title(&format!("{} — {fps:.0} FPS, {ms:.2} ms/frame", E::TITLE));
+            live.window
+                .set_title(&format!("{} — {fps:.0} FPS, {ms:.2} ms/frame", E::TITLE));
         }
         if live.ctx.quit_requested {
             event_loop.exit();
@@ -286,7 +311,9 @@ impl<E: Exercise> App<E> {
     }
 
     fn key(&mut self, event_loop: &ActiveEventLoop, event: &KeyEvent) {
-        let Some(key) = translate_key(&event.logical_key) else { return };
+        let Some(key) = translate_key(&event.logical_key) else {
+            return;
+        };
         if event.state == ElementState::Pressed {
             if event.repeat {
                 return;
@@ -303,7 +330,9 @@ impl<E: Exercise> App<E> {
                         .map(|d| d.as_millis())
                         .unwrap_or(0);
                     let name = format!("screenshot-{}-{stamp}.png", E::TITLE.replace(' ', "_"));
-                    let path = std::env::current_dir().map(|d| d.join(&name)).unwrap_or_else(|_| name.into());
+                    let path = std::env::current_dir()
+                        .map(|d| d.join(&name))
+                        .unwrap_or_else(|_| name.into());
                     if let Err(e) = self.capture(&path) {
                         eprintln!("error: {e:#}");
                     }
@@ -321,7 +350,13 @@ fn pick_config(configs: Box<dyn Iterator<Item = Config> + '_>) -> Config {
     // Prefer no multisampling (the raster labs show single fragments) and a real depth buffer.
     configs
         .reduce(|best, c| {
-            let score = |c: &Config| (c.depth_size() >= 24, c.stencil_size() >= 8, std::cmp::Reverse(c.num_samples()));
+            let score = |c: &Config| {
+                (
+                    c.depth_size() >= 24,
+                    c.stencil_size() >= 8,
+                    std::cmp::Reverse(c.num_samples()),
+                )
+            };
             if score(&c) > score(&best) {
                 c
             } else {
@@ -387,7 +422,10 @@ fn translate_key(key: &WinitKey) -> Option<Key> {
     })
 }
 
-fn watch_shaders(assets: &Assets, proxy: EventLoopProxy<UserEvent>) -> Option<notify::RecommendedWatcher> {
+fn watch_shaders(
+    assets: &Assets,
+    proxy: EventLoopProxy<UserEvent>,
+) -> Option<notify::RecommendedWatcher> {
     use notify::{EventKind, RecursiveMode, Watcher};
     let mut watcher = notify::recommended_watcher(move |res: notify::Result<notify::Event>| {
         if let Ok(event) = res {
@@ -433,11 +471,17 @@ impl<E: Exercise> ApplicationHandler<UserEvent> for App<E> {
                 if let Some(live) = &self.live {
                     live.window.resize_surface(&live.surface, &live.context);
                 }
-                self.send(Input::Resized { width: size.width, height: size.height });
+                self.send(Input::Resized {
+                    width: size.width,
+                    height: size.height,
+                });
             }
             WindowEvent::RedrawRequested => self.redraw(event_loop),
             WindowEvent::KeyboardInput { event, .. } => self.key(event_loop, &event),
-            WindowEvent::CursorMoved { position, .. } => self.send(Input::CursorMoved { x: position.x, y: position.y }),
+            WindowEvent::CursorMoved { position, .. } => self.send(Input::CursorMoved {
+                x: position.x,
+                y: position.y,
+            }),
             WindowEvent::MouseInput { state, button, .. } => {
                 let button = match button {
                     winit::event::MouseButton::Left => MouseButton::Left,
@@ -445,7 +489,11 @@ impl<E: Exercise> ApplicationHandler<UserEvent> for App<E> {
                     winit::event::MouseButton::Middle => MouseButton::Middle,
                     _ => return,
                 };
-                let (x, y) = self.live.as_ref().and_then(|l| l.ctx.cursor()).unwrap_or((0.0, 0.0));
+                let (x, y) = self
+                    .live
+                    .as_ref()
+                    .and_then(|l| l.ctx.cursor())
+                    .unwrap_or((0.0, 0.0));
                 self.send(match state {
                     ElementState::Pressed => Input::MousePress { button, x, y },
                     ElementState::Released => Input::MouseRelease { button, x, y },

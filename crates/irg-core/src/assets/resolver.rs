@@ -26,7 +26,11 @@ pub enum AssetError {
 }
 
 fn list(paths: &[PathBuf]) -> String {
-    paths.iter().map(|p| format!("  {}", p.display())).collect::<Vec<_>>().join("\n")
+    paths
+        .iter()
+        .map(|p| format!("  {}", p.display()))
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// Finds `shaders/` and `resources/` without ever depending on the working directory alone.
@@ -42,8 +46,14 @@ pub struct Assets {
 impl Assets {
     /// Locates the asset roots for this process.
     pub fn locate() -> Result<Self, AssetError> {
-        let exe_dir = std::env::current_exe().ok().and_then(|p| p.parent().map(Path::to_path_buf));
-        Self::locate_from(std::env::var_os(ASSETS_ENV), exe_dir.as_deref(), &workspace_root())
+        let exe_dir = std::env::current_exe()
+            .ok()
+            .and_then(|p| p.parent().map(Path::to_path_buf));
+        Self::locate_from(
+            std::env::var_os(ASSETS_ENV),
+            exe_dir.as_deref(),
+            &workspace_root(),
+        )
     }
 
     /// The lookup with its inputs made explicit (for tests and tools). Every candidate that holds a
@@ -77,7 +87,9 @@ impl Assets {
 
     /// An explicit single root (tests, `dist` checks).
     pub fn with_root(root: impl Into<PathBuf>) -> Self {
-        Assets { roots: vec![root.into()] }
+        Assets {
+            roots: vec![root.into()],
+        }
     }
 
     /// The first root: where `resources/` of this run lives.
@@ -97,14 +109,26 @@ impl Assets {
 
     /// Every `shaders/` folder in use, for the hot-reload watcher.
     pub fn shader_dirs(&self) -> Vec<PathBuf> {
-        self.roots.iter().map(|r| r.join("shaders")).filter(|d| d.is_dir()).collect()
+        self.roots
+            .iter()
+            .map(|r| r.join("shaders"))
+            .filter(|d| d.is_dir())
+            .collect()
     }
 
     fn find(&self, folder: &str, kind: &'static str, name: &str) -> Result<PathBuf, AssetError> {
-        let tried: Vec<PathBuf> = self.roots.iter().map(|r| r.join(folder).join(name)).collect();
+        let tried: Vec<PathBuf> = self
+            .roots
+            .iter()
+            .map(|r| r.join(folder).join(name))
+            .collect();
         match tried.iter().find(|p| p.is_file()) {
             Some(p) => Ok(p.clone()),
-            None => Err(AssetError::NotFound { kind, name: name.to_string(), tried }),
+            None => Err(AssetError::NotFound {
+                kind,
+                name: name.to_string(),
+                tried,
+            }),
         }
     }
 }
@@ -137,7 +161,8 @@ mod tests {
         std::fs::write(env.join("shaders/a.vert"), "x").unwrap();
         let exe = temp_root("env-exe", &["shaders"]);
         std::fs::write(exe.join("shaders/a.vert"), "y").unwrap();
-        let a = Assets::locate_from(Some(env.clone().into()), Some(&exe), &workspace_root()).unwrap();
+        let a =
+            Assets::locate_from(Some(env.clone().into()), Some(&exe), &workspace_root()).unwrap();
         assert_eq!(a.shader("a.vert").unwrap(), env.join("shaders/a.vert"));
     }
 
@@ -172,7 +197,10 @@ mod tests {
         let err = Assets::locate_from(Some(env.clone().into()), Some(&exe), &ws).unwrap_err();
         let text = err.to_string();
         for p in [&env, &exe, &ws] {
-            assert!(text.contains(&p.join("shaders").display().to_string()), "{text}");
+            assert!(
+                text.contains(&p.join("shaders").display().to_string()),
+                "{text}"
+            );
         }
         assert!(text.contains(ASSETS_ENV));
     }
@@ -182,7 +210,10 @@ mod tests {
         let exe = temp_root("miss", &["shaders"]);
         let a = Assets::locate_from(None, Some(&exe), &workspace_root()).unwrap();
         let err = a.shader("nope/x.frag").unwrap_err().to_string();
-        assert!(err.contains(&exe.join("shaders/nope/x.frag").display().to_string()), "{err}");
+        assert!(
+            err.contains(&exe.join("shaders/nope/x.frag").display().to_string()),
+            "{err}"
+        );
         assert!(err.contains("shader `nope/x.frag` not found"), "{err}");
     }
 }

@@ -41,7 +41,9 @@ impl GlErrorCounter {
                 if kind == glow::DEBUG_TYPE_ERROR && source != glow::DEBUG_SOURCE_SHADER_COMPILER {
                     counter.add(1);
                     log::error!("GL error {id}: {message}");
-                } else if severity == glow::DEBUG_SEVERITY_HIGH || severity == glow::DEBUG_SEVERITY_MEDIUM {
+                } else if severity == glow::DEBUG_SEVERITY_HIGH
+                    || severity == glow::DEBUG_SEVERITY_MEDIUM
+                {
                     log::warn!("GL: {message}");
                 } else {
                     log::trace!("GL: {message}");

@@ -17,7 +17,12 @@ impl OffscreenTarget {
             let fbo = gl.create_framebuffer()?;
             let color = gl.create_renderbuffer()?;
             let depth = gl.create_renderbuffer()?;
-            let target = OffscreenTarget { fbo, color, depth, size: (0, 0) };
+            let target = OffscreenTarget {
+                fbo,
+                color,
+                depth,
+                size: (0, 0),
+            };
             target.allocate(gl, size)?;
             Ok(OffscreenTarget { size, ..target })
         }
@@ -45,7 +50,9 @@ impl OffscreenTarget {
         );
         let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
         if status != glow::FRAMEBUFFER_COMPLETE {
-            return Err(format!("offscreen framebuffer incomplete (status 0x{status:04X})"));
+            return Err(format!(
+                "offscreen framebuffer incomplete (status 0x{status:04X})"
+            ));
         }
         Ok(())
     }

@@ -89,6 +89,9 @@ impl Viewport {
     /// Whether an image pixel (origin top-left) lies inside.
     pub fn contains_image_pixel(&self, px: u32, py: u32, image_height: u32) -> bool {
         let gy = image_height as i32 - 1 - py as i32;
-        (px as i32) >= self.x && (px as i32) < self.x + self.width && gy >= self.y && gy < self.y + self.height
+        (px as i32) >= self.x
+            && (px as i32) < self.x + self.width
+            && gy >= self.y
+            && gy < self.y + self.height
     }
 }

@@ -123,7 +123,11 @@ pub fn parse_log(log: &str) -> Vec<Diagnostic> {
 }
 
 fn parse_log_line(line: &str) -> Diagnostic {
-    let unplaced = || Diagnostic { line: None, column: None, message: line.to_string() };
+    let unplaced = || Diagnostic {
+        line: None,
+        column: None,
+        message: line.to_string(),
+    };
     let body = line
         .strip_prefix("ERROR: ")
         .or_else(|| line.strip_prefix("WARNING: "))
@@ -138,23 +142,37 @@ fn parse_log_line(line: &str) -> Diagnostic {
     };
     let (line_no, column, message) = if let Some(r) = rest.strip_prefix(':') {
         // Mesa "0:12(5): msg" or AMD "0:12: msg"
-        let Some((l, end)) = number(r) else { return unplaced() };
+        let Some((l, end)) = number(r) else {
+            return unplaced();
+        };
         let r = &r[end..];
         if let Some(r2) = r.strip_prefix('(') {
-            let Some((c, end)) = number(r2) else { return unplaced() };
+            let Some((c, end)) = number(r2) else {
+                return unplaced();
+            };
             (l, Some(c), r2[end..].trim_start_matches(')'))
         } else {
             (l, None, r)
         }
     } else if let Some(r) = rest.strip_prefix('(') {
         // NVIDIA "0(12) : msg"
-        let Some((l, end)) = number(r) else { return unplaced() };
+        let Some((l, end)) = number(r) else {
+            return unplaced();
+        };
         (l, None, r[end..].trim_start_matches(')'))
     } else {
         return unplaced();
     };
-    let message = message.trim_start().trim_start_matches(':').trim().to_string();
-    Diagnostic { line: Some(line_no), column, message }
+    let message = message
+        .trim_start()
+        .trim_start_matches(':')
+        .trim()
+        .to_string();
+    Diagnostic {
+        line: Some(line_no),
+        column,
+        message,
+    }
 }
 
 /// Where a stage's source comes from.
@@ -176,8 +194,10 @@ impl Source {
 
     fn text(&self) -> Result<String, ShaderError> {
         match self {
-            Source::File(p) => std::fs::read_to_string(p)
-                .map_err(|source| ShaderError::Read { file: p.clone(), source }),
+            Source::File(p) => std::fs::read_to_string(p).map_err(|source| ShaderError::Read {
+                file: p.clone(),
+                source,
+            }),
             Source::Text { text, .. } => Ok(text.clone()),
         }
     }
@@ -218,7 +238,11 @@ impl fmt::Debug for Shader {
 impl Shader {
     /// Builds a program from shader files under `shaders/`, e.g.
     /// `["primjer-opengl/panel.vert", "primjer-opengl/panel.frag"]`; the stage follows the extension.
-    pub fn from_files(gl: &Rc<glow::Context>, assets: &Assets, files: &[&str]) -> Result<Self, ShaderError> {
+    pub fn from_files(
+        gl: &Rc<glow::Context>,
+        assets: &Assets,
+        files: &[&str],
+    ) -> Result<Self, ShaderError> {
         let mut stages = Vec::with_capacity(files.len());
         for f in files {
             let path = assets.shader(f)?;
@@ -237,13 +261,22 @@ impl Shader {
         let stages = stages
             .iter()
             .map(|(stage, label, text)| {
-                (*stage, Source::Text { label: label.to_string(), text: text.to_string() })
+                (
+                    *stage,
+                    Source::Text {
+                        label: label.to_string(),
+                        text: text.to_string(),
+                    },
+                )
             })
             .collect();
         Self::build(gl, stages)
     }
 
-    fn build(gl: &Rc<glow::Context>, stages: Vec<(ShaderStage, Source)>) -> Result<Self, ShaderError> {
+    fn build(
+        gl: &Rc<glow::Context>,
+        stages: Vec<(ShaderStage, Source)>,
+    ) -> Result<Self, ShaderError> {
         let program = link(gl, &stages)?;
         Ok(Shader {
             inner: Rc::new(ShaderInner {
@@ -308,7 +341,10 @@ impl Shader {
         if loc.is_none() {
             log::debug!("uniform `{name}` is not active in {self:?}");
         }
-        self.inner.uniforms.borrow_mut().insert(name.to_string(), loc);
+        self.inner
+            .uniforms
+            .borrow_mut()
+            .insert(name.to_string(), loc);
         loc
     }
 
@@ -332,26 +368,42 @@ impl Shader {
     /// Sets a `vec2` uniform.
     pub fn set_vec2(&self, name: &str, v: Vec2) {
         // SAFETY: as in set_f32.
-        unsafe { self.inner.gl.uniform_2_f32(self.location(name).as_ref(), v.x, v.y) }
+        unsafe {
+            self.inner
+                .gl
+                .uniform_2_f32(self.location(name).as_ref(), v.x, v.y)
+        }
     }
 
     /// Sets a `vec3` uniform.
     pub fn set_vec3(&self, name: &str, v: Vec3) {
         // SAFETY: as in set_f32.
-        unsafe { self.inner.gl.uniform_3_f32(self.location(name).as_ref(), v.x, v.y, v.z) }
+        unsafe {
+            self.inner
+                .gl
+                .uniform_3_f32(self.location(name).as_ref(), v.x, v.y, v.z)
+        }
     }
 
     /// Sets a `vec4` uniform.
     pub fn set_vec4(&self, name: &str, v: Vec4) {
         // SAFETY: as in set_f32.
-        unsafe { self.inner.gl.uniform_4_f32(self.location(name).as_ref(), v.x, v.y, v.z, v.w) }
+        unsafe {
+            self.inner
+                .gl
+                .uniform_4_f32(self.location(name).as_ref(), v.x, v.y, v.z, v.w)
+        }
     }
 
     /// Sets a `mat3` uniform (column-major, as glam stores it).
     pub fn set_mat3(&self, name: &str, m: &Mat3) {
         // SAFETY: as in set_f32.
         unsafe {
-            self.inner.gl.uniform_matrix_3_f32_slice(self.location(name).as_ref(), false, &m.to_cols_array())
+            self.inner.gl.uniform_matrix_3_f32_slice(
+                self.location(name).as_ref(),
+                false,
+                &m.to_cols_array(),
+            )
         }
     }
 
@@ -359,7 +411,11 @@ impl Shader {
     pub fn set_mat4(&self, name: &str, m: &Mat4) {
         // SAFETY: as in set_f32.
         unsafe {
-            self.inner.gl.uniform_matrix_4_f32_slice(self.location(name).as_ref(), false, &m.to_cols_array())
+            self.inner.gl.uniform_matrix_4_f32_slice(
+                self.location(name).as_ref(),
+                false,
+                &m.to_cols_array(),
+            )
         }
     }
 }
@@ -368,7 +424,10 @@ fn same_file(a: &Path, b: &Path) -> bool {
     a == b || matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
 }
 
-fn link(gl: &glow::Context, stages: &[(ShaderStage, Source)]) -> Result<glow::Program, ShaderError> {
+fn link(
+    gl: &glow::Context,
+    stages: &[(ShaderStage, Source)],
+) -> Result<glow::Program, ShaderError> {
     // SAFETY: every object created here is either attached to the returned program or deleted.
     unsafe {
         let program = gl.create_program().map_err(ShaderError::Gl)?;
@@ -400,7 +459,11 @@ fn link(gl: &glow::Context, stages: &[(ShaderStage, Source)]) -> Result<glow::Pr
             if !gl.get_shader_compile_status(shader) {
                 let log = gl.get_shader_info_log(shader);
                 cleanup(&compiled);
-                return Err(ShaderError::Compile { file: source.label(), diagnostics: parse_log(&log), log });
+                return Err(ShaderError::Compile {
+                    file: source.label(),
+                    diagnostics: parse_log(&log),
+                    log,
+                });
             }
             gl.attach_shader(program, shader);
         }
@@ -413,7 +476,11 @@ fn link(gl: &glow::Context, stages: &[(ShaderStage, Source)]) -> Result<glow::Pr
         }
         if !ok {
             gl.delete_program(program);
-            let files = stages.iter().map(|(_, s)| s.label()).collect::<Vec<_>>().join(", ");
+            let files = stages
+                .iter()
+                .map(|(_, s)| s.label())
+                .collect::<Vec<_>>()
+                .join(", ");
             return Err(ShaderError::Link { files, log });
         }
         Ok(program)
@@ -429,13 +496,19 @@ mod tests {
         let d = parse_log("0:12(5): error: `foo' undeclared");
         assert_eq!(
             d,
-            vec![Diagnostic { line: Some(12), column: Some(5), message: "error: `foo' undeclared".into() }]
+            vec![Diagnostic {
+                line: Some(12),
+                column: Some(5),
+                message: "error: `foo' undeclared".into()
+            }]
         );
     }
 
     #[test]
     fn nvidia_and_amd_logs_keep_line() {
-        let d = parse_log("0(7) : error C1008: undefined variable \"x\"\nERROR: 0:3: 'y' : undeclared identifier");
+        let d = parse_log(
+            "0(7) : error C1008: undefined variable \"x\"\nERROR: 0:3: 'y' : undeclared identifier",
+        );
         assert_eq!(d[0].line, Some(7));
         assert_eq!(d[0].message, "error C1008: undefined variable \"x\"");
         assert_eq!(d[1].line, Some(3));
@@ -456,14 +529,26 @@ mod tests {
             diagnostics: parse_log("0:4(10): error: syntax error, unexpected '}'"),
             log: String::new(),
         };
-        assert_eq!(e.to_string(), "shaders/x/a.frag:4:10: error: syntax error, unexpected '}'");
+        assert_eq!(
+            e.to_string(),
+            "shaders/x/a.frag:4:10: error: syntax error, unexpected '}'"
+        );
     }
 
     #[test]
     fn stages_follow_extensions() {
-        assert_eq!(ShaderStage::from_path(Path::new("a/b.vert")), Some(ShaderStage::Vertex));
-        assert_eq!(ShaderStage::from_path(Path::new("b.geom")), Some(ShaderStage::Geometry));
-        assert_eq!(ShaderStage::from_path(Path::new("b.frag")), Some(ShaderStage::Fragment));
+        assert_eq!(
+            ShaderStage::from_path(Path::new("a/b.vert")),
+            Some(ShaderStage::Vertex)
+        );
+        assert_eq!(
+            ShaderStage::from_path(Path::new("b.geom")),
+            Some(ShaderStage::Geometry)
+        );
+        assert_eq!(
+            ShaderStage::from_path(Path::new("b.frag")),
+            Some(ShaderStage::Fragment)
+        );
         assert_eq!(ShaderStage::from_path(Path::new("b.glsl")), None);
     }
 }

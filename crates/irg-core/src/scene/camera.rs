@@ -31,7 +31,12 @@ impl Camera {
     pub fn looking_at(eye: Vec3, centre: Vec3, up: Vec3) -> Self {
         let mut transform = Transform::at(eye);
         transform.look_at(centre, up);
-        Camera { transform, half_height: 0.5, near: 1.0, far: 100.0 }
+        Camera {
+            transform,
+            half_height: 0.5,
+            near: 1.0,
+            far: 100.0,
+        }
     }
 
     /// The view matrix (from the transform).
@@ -81,24 +86,47 @@ pub struct FpsControls {
 
 impl Default for FpsControls {
     fn default() -> Self {
-        FpsControls { speed: 2.0, sensitivity: 0.004, captured: false }
+        FpsControls {
+            speed: 2.0,
+            sensitivity: 0.004,
+            captured: false,
+        }
     }
 }
 
 impl FpsControls {
     /// The controls' lines for an exercise's `CONTROLS`.
     pub const HELP: &'static [crate::app::Control] = &[
-        crate::app::Control { keys: "W/S", action: "move forward/back (local -z/+z)" },
-        crate::app::Control { keys: "A/D", action: "move left/right (local -x/+x)" },
-        crate::app::Control { keys: "E/Q", action: "move up/down (local +y/-y)" },
-        crate::app::Control { keys: "Tab / middle click", action: "capture the mouse to look around (again: release)" },
-        crate::app::Control { keys: "mouse", action: "while captured: turn (up/down about local x, left/right about world y)" },
+        crate::app::Control {
+            keys: "W/S",
+            action: "move forward/back (local -z/+z)",
+        },
+        crate::app::Control {
+            keys: "A/D",
+            action: "move left/right (local -x/+x)",
+        },
+        crate::app::Control {
+            keys: "E/Q",
+            action: "move up/down (local +y/-y)",
+        },
+        crate::app::Control {
+            keys: "Tab / middle click",
+            action: "capture the mouse to look around (again: release)",
+        },
+        crate::app::Control {
+            keys: "mouse",
+            action: "while captured: turn (up/down about local x, left/right about world y)",
+        },
     ];
 
     /// Handles capture toggling and mouse steering; returns true when the event was used.
     pub fn input(&mut self, ctx: &mut Ctx, event: &Input, target: &mut Transform) -> bool {
         match event {
-            Input::KeyPress(Key::Tab) | Input::MousePress { button: MouseButton::Middle, .. } => {
+            Input::KeyPress(Key::Tab)
+            | Input::MousePress {
+                button: MouseButton::Middle,
+                ..
+            } => {
                 self.captured = !self.captured;
                 ctx.set_cursor_grab(self.captured);
                 true
@@ -121,7 +149,8 @@ impl FpsControls {
     /// Moves `target` for the keys held now over `dt` seconds; returns whether it moved.
     pub fn update(&self, ctx: &Ctx, dt: f32, target: &mut Transform) -> bool {
         let axis = |plus: char, minus: char| {
-            ctx.is_key_down(Key::Char(plus)) as i32 as f32 - ctx.is_key_down(Key::Char(minus)) as i32 as f32
+            ctx.is_key_down(Key::Char(plus)) as i32 as f32
+                - ctx.is_key_down(Key::Char(minus)) as i32 as f32
         };
         let local = Vec3::new(axis('d', 'a'), axis('e', 'q'), axis('s', 'w'));
         if local == Vec3::ZERO {
@@ -142,7 +171,10 @@ mod tests {
         assert_eq!(c.transform.position, Vec3::new(3.0, 4.0, 1.0));
         let fwd = c.transform.forward();
         assert!((fwd - (-Vec3::new(3.0, 4.0, 1.0).normalize())).length() < 1e-5);
-        assert_eq!(c.frustum_bounds(100, 100), [-0.5, 0.5, -0.5, 0.5, 1.0, 100.0]);
+        assert_eq!(
+            c.frustum_bounds(100, 100),
+            [-0.5, 0.5, -0.5, 0.5, 1.0, 100.0]
+        );
     }
 
     #[test]
@@ -161,9 +193,17 @@ mod tests {
     fn steering_turns_about_world_y_and_local_x() {
         let controls = FpsControls::default();
         let mut t = Transform::default();
-        controls.turn(&mut t, -(std::f32::consts::FRAC_PI_2 / controls.sensitivity), 0.0);
+        controls.turn(
+            &mut t,
+            -(std::f32::consts::FRAC_PI_2 / controls.sensitivity),
+            0.0,
+        );
         // Turning left by 90° about world y: forward (-z) becomes -x.
-        assert!((t.forward() - Vec3::NEG_X).length() < 1e-3, "{}", t.forward());
+        assert!(
+            (t.forward() - Vec3::NEG_X).length() < 1e-3,
+            "{}",
+            t.forward()
+        );
         let before_up = t.up();
         controls.turn(&mut t, 0.0, 10.0);
         assert!(t.up().dot(before_up) < 1.0 - 1e-6);

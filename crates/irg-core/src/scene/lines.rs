@@ -31,7 +31,14 @@ impl Lines {
             gl.enable_vertex_attrib_array(1);
             gl.vertex_attrib_pointer_f32(1, 3, glow::FLOAT, false, 24, 12);
             gl.bind_vertex_array(None);
-            Ok(Lines { gl: Rc::clone(gl), vao, vbo, count: 0, capacity: 0, uploads: 0 })
+            Ok(Lines {
+                gl: Rc::clone(gl),
+                vao,
+                vbo,
+                count: 0,
+                capacity: 0,
+                uploads: 0,
+            })
         }
     }
 
@@ -39,7 +46,17 @@ impl Lines {
     pub fn axes(gl: &Rc<glow::Context>, length: f32) -> Result<Self, String> {
         let mut lines = Lines::new(gl)?;
         let (r, g, b) = (Vec3::X, Vec3::Y, Vec3::Z);
-        lines.set(&[Vec3::ZERO, Vec3::X * length, Vec3::ZERO, Vec3::Y * length, Vec3::ZERO, Vec3::Z * length], &[r, r, g, g, b, b]);
+        lines.set(
+            &[
+                Vec3::ZERO,
+                Vec3::X * length,
+                Vec3::ZERO,
+                Vec3::Y * length,
+                Vec3::ZERO,
+                Vec3::Z * length,
+            ],
+            &[r, r, g, g, b, b],
+        );
         Ok(lines)
     }
 
@@ -48,17 +65,26 @@ impl Lines {
     pub fn set(&mut self, points: &[Vec3], colors: &[Vec3]) {
         let mut data = Vec::with_capacity(points.len() * 6);
         for (i, p) in points.iter().enumerate() {
-            let c = colors.get(i).or(colors.last()).copied().unwrap_or(Vec3::ONE);
+            let c = colors
+                .get(i)
+                .or(colors.last())
+                .copied()
+                .unwrap_or(Vec3::ONE);
             data.extend_from_slice(&[p.x, p.y, p.z, c.x, c.y, c.z]);
         }
         // SAFETY: the VBO belongs to these lines; sub-data stays within the allocated size.
         unsafe {
             self.gl.bind_buffer(glow::ARRAY_BUFFER, Some(self.vbo));
             if points.len() > self.capacity {
-                self.gl.buffer_data_u8_slice(glow::ARRAY_BUFFER, as_bytes(&data), glow::DYNAMIC_DRAW);
+                self.gl.buffer_data_u8_slice(
+                    glow::ARRAY_BUFFER,
+                    as_bytes(&data),
+                    glow::DYNAMIC_DRAW,
+                );
                 self.capacity = points.len();
             } else {
-                self.gl.buffer_sub_data_u8_slice(glow::ARRAY_BUFFER, 0, as_bytes(&data));
+                self.gl
+                    .buffer_sub_data_u8_slice(glow::ARRAY_BUFFER, 0, as_bytes(&data));
             }
             self.gl.bind_buffer(glow::ARRAY_BUFFER, None);
         }

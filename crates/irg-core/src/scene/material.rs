@@ -26,7 +26,12 @@ impl Default for Material {
 
 impl From<&MaterialData> for Material {
     fn from(m: &MaterialData) -> Self {
-        Material { ambient: m.ambient, diffuse: m.diffuse, specular: m.specular, shininess: m.shininess.max(0.0) }
+        Material {
+            ambient: m.ambient,
+            diffuse: m.diffuse,
+            specular: m.specular,
+            shininess: m.shininess.max(0.0),
+        }
     }
 }
 

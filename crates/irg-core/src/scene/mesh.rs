@@ -47,7 +47,11 @@ pub fn merge_meshes(model: &ModelData) -> MeshData {
     let any_uvs = model.meshes.iter().any(|m| !m.uvs.is_empty());
     let any_tangents = model.meshes.iter().any(|m| !m.tangents.is_empty());
     let mut out = MeshData {
-        name: model.path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+        name: model
+            .path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default(),
         positions: Vec::new(),
         normals: Vec::new(),
         uvs: Vec::new(),
@@ -64,10 +68,22 @@ pub fn merge_meshes(model: &ModelData) -> MeshData {
             out.normals.extend_from_slice(&m.normals);
         }
         if any_uvs {
-            out.uvs.extend(m.uvs.iter().copied().chain(std::iter::repeat(Vec2::ZERO)).take(n));
+            out.uvs.extend(
+                m.uvs
+                    .iter()
+                    .copied()
+                    .chain(std::iter::repeat(Vec2::ZERO))
+                    .take(n),
+            );
         }
         if any_tangents {
-            out.tangents.extend(m.tangents.iter().copied().chain(std::iter::repeat(Vec3::ZERO)).take(n));
+            out.tangents.extend(
+                m.tangents
+                    .iter()
+                    .copied()
+                    .chain(std::iter::repeat(Vec3::ZERO))
+                    .take(n),
+            );
         }
         out.indices.extend(m.indices.iter().map(|i| i + base));
     }
@@ -75,7 +91,12 @@ pub fn merge_meshes(model: &ModelData) -> MeshData {
 }
 
 /// Interleaves the attributes for the GPU (missing uvs or tangents become zeros).
-pub fn interleave(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], tangents: &[Vec3]) -> Vec<f32> {
+pub fn interleave(
+    positions: &[Vec3],
+    normals: &[Vec3],
+    uvs: &[Vec2],
+    tangents: &[Vec3],
+) -> Vec<f32> {
     let mut out = Vec::with_capacity(positions.len() * FLOATS_PER_VERTEX);
     for (i, p) in positions.iter().enumerate() {
         let n = normals.get(i).copied().unwrap_or(Vec3::ZERO);
@@ -112,7 +133,12 @@ impl Mesh {
         let n = data.positions.len();
         let check = |what: &'static str, len: usize| {
             if len != 0 && len != n {
-                Err(MeshError::Attribute { name: data.name.clone(), what, found: len, expected: n })
+                Err(MeshError::Attribute {
+                    name: data.name.clone(),
+                    what,
+                    found: len,
+                    expected: n,
+                })
             } else {
                 Ok(())
             }
@@ -135,7 +161,11 @@ impl Mesh {
             gl: Rc::clone(gl),
             name: data.name.clone(),
             positions: data.positions.clone(),
-            normals: if computed_normals { computed } else { data.normals.clone() },
+            normals: if computed_normals {
+                computed
+            } else {
+                data.normals.clone()
+            },
             file_normals: data.normals.clone(),
             computed_normals,
             uvs: data.uvs.clone(),
@@ -159,7 +189,11 @@ impl Mesh {
             log::warn!("{}: {w}", path.display());
         }
         let data = merge_meshes(&model);
-        let material = model.materials.get(data.material_index).map(Material::from).unwrap_or_default();
+        let material = model
+            .materials
+            .get(data.material_index)
+            .map(Material::from)
+            .unwrap_or_default();
         Ok((Mesh::new(gl, &data)?, material))
     }
 
@@ -172,10 +206,21 @@ impl Mesh {
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(self.vbo));
             for (location, size, offset) in [(0, 3, 0), (1, 3, 3), (2, 2, 6), (3, 3, 8)] {
                 gl.enable_vertex_attrib_array(location);
-                gl.vertex_attrib_pointer_f32(location, size, glow::FLOAT, false, stride, offset * 4);
+                gl.vertex_attrib_pointer_f32(
+                    location,
+                    size,
+                    glow::FLOAT,
+                    false,
+                    stride,
+                    offset * 4,
+                );
             }
             gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(self.ebo));
-            gl.buffer_data_u8_slice(glow::ELEMENT_ARRAY_BUFFER, as_bytes(&self.indices), glow::STATIC_DRAW);
+            gl.buffer_data_u8_slice(
+                glow::ELEMENT_ARRAY_BUFFER,
+                as_bytes(&self.indices),
+                glow::STATIC_DRAW,
+            );
             gl.bind_vertex_array(None);
         }
         self.upload_vertices();
@@ -186,7 +231,8 @@ impl Mesh {
         // SAFETY: the VBO belongs to this mesh.
         unsafe {
             self.gl.bind_buffer(glow::ARRAY_BUFFER, Some(self.vbo));
-            self.gl.buffer_data_u8_slice(glow::ARRAY_BUFFER, as_bytes(&data), glow::STATIC_DRAW);
+            self.gl
+                .buffer_data_u8_slice(glow::ARRAY_BUFFER, as_bytes(&data), glow::STATIC_DRAW);
             self.gl.bind_buffer(glow::ARRAY_BUFFER, None);
         }
         self.uploads += 1;
@@ -251,7 +297,12 @@ impl Mesh {
         // SAFETY: the VAO holds a valid EBO of `indices.len()` u32 indices.
         unsafe {
             self.gl.bind_vertex_array(Some(self.vao));
-            self.gl.draw_elements(glow::TRIANGLES, self.indices.len() as i32, glow::UNSIGNED_INT, 0);
+            self.gl.draw_elements(
+                glow::TRIANGLES,
+                self.indices.len() as i32,
+                glow::UNSIGNED_INT,
+                0,
+            );
         }
     }
 
@@ -318,15 +369,27 @@ mod tests {
 
     #[test]
     fn interleaving_puts_each_attribute_in_its_slot() {
-        let v = interleave(&[Vec3::new(1.0, 2.0, 3.0)], &[Vec3::Z], &[Vec2::new(0.5, 0.25)], &[]);
-        assert_eq!(v, vec![1.0, 2.0, 3.0, 0.0, 0.0, 1.0, 0.5, 0.25, 0.0, 0.0, 0.0]);
+        let v = interleave(
+            &[Vec3::new(1.0, 2.0, 3.0)],
+            &[Vec3::Z],
+            &[Vec2::new(0.5, 0.25)],
+            &[],
+        );
+        assert_eq!(
+            v,
+            vec![1.0, 2.0, 3.0, 0.0, 0.0, 1.0, 0.5, 0.25, 0.0, 0.0, 0.0]
+        );
     }
 
     #[test]
     fn merging_offsets_indices_and_drops_partial_normals() {
         let part = |x: f32, normals: bool| MeshData {
             name: "p".into(),
-            positions: vec![Vec3::new(x, 0.0, 0.0), Vec3::new(x, 1.0, 0.0), Vec3::new(x, 0.0, 1.0)],
+            positions: vec![
+                Vec3::new(x, 0.0, 0.0),
+                Vec3::new(x, 1.0, 0.0),
+                Vec3::new(x, 0.0, 1.0),
+            ],
             normals: if normals { vec![Vec3::X; 3] } else { vec![] },
             uvs: vec![Vec2::ONE; 3],
             tangents: vec![],

@@ -27,7 +27,13 @@ pub struct Object {
 impl Object {
     /// A visible object with the default material at the origin.
     pub fn new(mesh: MeshId, shader: Shader) -> Self {
-        Object { mesh, shader, transform: Transform::default(), material: Material::default(), visible: true }
+        Object {
+            mesh,
+            shader,
+            transform: Transform::default(),
+            material: Material::default(),
+            visible: true,
+        }
     }
 }
 
@@ -93,12 +99,19 @@ impl Renderer {
     /// three separate uniforms, plus `u_normal_matrix` (mat3(transpose(inverse(M))), for normals in
     /// world space) and the material (`u_material.*`). `per_shader` runs once per group after the
     /// shader is bound, to set what the exercise adds (lights, the eye, switches).
-    pub fn draw(&mut self, view: &Mat4, projection: &Mat4, mut per_shader: impl FnMut(&Shader)) -> DrawStats {
+    pub fn draw(
+        &mut self,
+        view: &Mat4,
+        projection: &Mat4,
+        mut per_shader: impl FnMut(&Shader),
+    ) -> DrawStats {
         let objects = &self.objects;
         self.order.clear();
-        self.order.extend((0..objects.len()).filter(|&i| objects[i].visible));
+        self.order
+            .extend((0..objects.len()).filter(|&i| objects[i].visible));
         // Stable sort keeps insertion order within a group (it matters when depth testing is off).
-        self.order.sort_by_key(|&i| (objects[i].mesh, objects[i].shader.program().0.get()));
+        self.order
+            .sort_by_key(|&i| (objects[i].mesh, objects[i].shader.program().0.get()));
         let mut stats = DrawStats::default();
         let mut current: Option<(MeshId, u32)> = None;
         for &i in &self.order {
@@ -115,7 +128,10 @@ impl Renderer {
             }
             let model = object.transform.model_matrix();
             object.shader.set_mat4("u_model", &model);
-            object.shader.set_mat3("u_normal_matrix", &Mat3::from_mat4(model).inverse().transpose());
+            object.shader.set_mat3(
+                "u_normal_matrix",
+                &Mat3::from_mat4(model).inverse().transpose(),
+            );
             object.material.apply(&object.shader);
             mesh.draw();
             stats.draws += 1;

@@ -14,14 +14,21 @@ pub struct Transform {
 
 impl Default for Transform {
     fn default() -> Self {
-        Transform { position: Vec3::ZERO, orientation: Quat::IDENTITY, scale: Vec3::ONE }
+        Transform {
+            position: Vec3::ZERO,
+            orientation: Quat::IDENTITY,
+            scale: Vec3::ONE,
+        }
     }
 }
 
 impl Transform {
     /// The identity transform at `position`.
     pub fn at(position: Vec3) -> Self {
-        Transform { position, ..Default::default() }
+        Transform {
+            position,
+            ..Default::default()
+        }
     }
 
     /// Places it at `position`.
@@ -133,7 +140,10 @@ mod tests {
         assert!(close(v.transform_point3(t.position), Vec3::ZERO));
         // The target is straight ahead on -z.
         let target = v.transform_point3(Vec3::ZERO);
-        assert!(target.x.abs() < 1e-5 && target.y.abs() < 1e-5 && target.z < 0.0, "{target}");
+        assert!(
+            target.x.abs() < 1e-5 && target.y.abs() < 1e-5 && target.z < 0.0,
+            "{target}"
+        );
         // Same as the book's look_at.
         let book = crate::math::look_at(t.position, Vec3::ZERO, Vec3::Y);
         assert!(v.abs_diff_eq(book, 1e-5), "{v} vs {book}");
