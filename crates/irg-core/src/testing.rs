@@ -266,3 +266,74 @@ mod tests {
         assert!(!near([1, 2, 3, 0], [4, 2, 1, 255], 2));
     }
 }
+
+/// The baseline of frame-time measurements: a frame that only clears (and is read back).
+pub struct EmptyFrame;
+
+impl Exercise for EmptyFrame {
+    const TITLE: &'static str = "empty frame";
+
+    fn new(_ctx: &mut crate::Ctx) -> anyhow::Result<Self> {
+        Ok(EmptyFrame)
+    }
+
+    fn render(&mut self, ctx: &mut crate::Ctx) {
+        use glow::HasContext;
+        // SAFETY: a plain clear of the bound screen.
+        unsafe {
+            ctx.gl().clear_color(0.0, 0.0, 0.0, 1.0);
+            ctx.gl()
+                .clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+    }
+}
+
+/// Mean wall time of one headless frame of `E` at `size` after `script`, each frame followed by
+/// a read-back so the GPU (llvmpipe) has really finished it. Compare with [`EmptyFrame`] measured
+/// in the same process: the ratio is what the exercise costs beyond clearing and reading back.
+pub fn mean_frame_time<E: Exercise>(
+    size: (u32, u32),
+    script: &str,
+    frames: u32,
+) -> Option<std::time::Duration> {
+    let mut run = run::<E>(Some(size), script)?;
+    // Warm-up: shader compilation and first uploads are not frame cost.
+    for _ in 0..3 {
+        run.run.frame();
+        let _ = run.run.screenshot();
+    }
+    let start = std::time::Instant::now();
+    for _ in 0..frames.max(1) {
+        run.run.frame();
+        let _ = run.run.screenshot();
+    }
+    Some(start.elapsed() / frames.max(1))
+}
+
+/// Prints `name: X ms/frame (Y FPS), empty frame Z ms, ratio R` for `E` against [`EmptyFrame`]
+/// at the same size, both measured now. Used by the `frame_time` benchmarks of the exercises
+/// (`cargo xtask bench`).
+pub fn report_frame_time<E: Exercise>(size: (u32, u32), script: &str, frames: u32) {
+    // The baseline is measured before and after and the faster kept, so the first context of the
+    // process (which warms up llvmpipe's threads) does not flatter the exercise.
+    let (Some(before), Some(full), Some(after)) = (
+        mean_frame_time::<EmptyFrame>(size, "", frames),
+        mean_frame_time::<E>(size, script, frames),
+        mean_frame_time::<EmptyFrame>(size, "", frames),
+    ) else {
+        return;
+    };
+    let empty = before.min(after);
+    let ms = |d: std::time::Duration| d.as_secs_f64() * 1000.0;
+    println!(
+        "{} at {}x{}: {:.2} ms/frame ({:.0} FPS); empty frame (clear + readback) {:.2} ms ({:.0} FPS); ratio {:.2}",
+        E::TITLE,
+        size.0,
+        size.1,
+        ms(full),
+        1000.0 / ms(full),
+        ms(empty),
+        1000.0 / ms(empty),
+        ms(full) / ms(empty)
+    );
+}

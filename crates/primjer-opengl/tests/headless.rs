@@ -133,3 +133,10 @@ fn golden_image() {
         assert_golden(name, &run.image, Tolerance::default());
     }
 }
+
+/// `cargo xtask bench` (or `cargo test --release -p primjer-opengl -- --ignored frame_time`).
+#[test]
+#[ignore = "benchmark"]
+fn frame_time() {
+    testing::report_frame_time::<PrimjerOpenGl>(SIZE, "", 200);
+}

@@ -1,0 +1,3 @@
+fn main() -> std::process::ExitCode {
+    primjer_glm::cli_main()
+}

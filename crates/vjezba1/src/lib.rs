@@ -1,0 +1,250 @@
+//! Lab 1, "Crtanje linija na rasterskim prikaznim jedinicama": segments drawn with the mouse on a
+//! magnified raster with Bresenham's algorithm (book 4.1), optionally clipped to the centred
+//! half-size sub-region, plus the lab's four extra tasks.
+//!
+//! Everything is drawn on the CPU into a [`Grafika`] and shown by a [`RasterView`]; the segments
+//! are kept in fragment coordinates and the raster is redrawn from them whenever they, a switch or
+//! the window size change.
+
+use irg_core::app::{Control, Ctx, Exercise, Input, Key, MouseButton};
+use irg_core::gl::RasterView;
+use irg_core::glam::IVec2;
+use irg_core::raster::{
+    bresenham_float, bresenham_int, length_color, ClipRect, Color, Grafika, DEFAULT_FRAGMENT_PX,
+};
+
+/// Colour of the segments: "modra", blue.
+pub const LINE_COLOR: Color = Color::BLUE;
+/// Colour of the sub-region's border when `odsijecanje` is on.
+pub const BORDER_COLOR: Color = Color::GREEN;
+/// Colour of the start point of a segment whose end has not been clicked yet.
+pub const PENDING_COLOR: Color = Color::WHITE;
+
+/// One segment, endpoints in fragment coordinates (origin bottom-left), in click order.
+pub type Segment = (IVec2, IVec2);
+
+/// The lab 1 exercise: its segments, the clipping switch and the extras' switches.
+pub struct Vjezba1 {
+    view: RasterView,
+    /// The raster everything is drawn into.
+    pub raster: Grafika,
+    /// Finished segments, in the order they were drawn.
+    pub segments: Vec<Segment>,
+    /// The first click of a segment still waiting for its second click.
+    pub pending: Option<IVec2>,
+    /// The lab's `odsijecanje`: draw only inside the centred half-size sub-region (right click).
+    pub odsijecanje: bool,
+    /// Extra: colour each segment by its length instead of blue (key L).
+    pub color_by_length: bool,
+    /// Extra: the integer-only Bresenham instead of the one with a float decision (key I).
+    pub integer: bool,
+    /// Extra: antialiased lines with Xiaolin Wu's algorithm (key A); overrides `integer`.
+    pub antialiased: bool,
+    /// Extra: clip the segments' endpoints with Cohen-Sutherland (book 8.8) instead of discarding
+    /// fragments one by one (key C); only matters while `odsijecanje` is on.
+    pub cohen_sutherland: bool,
+}
+
+impl Vjezba1 {
+    /// The view that shows the raster (its upload counter is what tests look at).
+    pub fn view(&self) -> &RasterView {
+        &self.view
+    }
+
+    /// The active sub-region: half the raster's width and height, centred, while `odsijecanje`
+    /// is on; `None` (the whole raster) otherwise.
+    pub fn clip_rect(&self) -> Option<ClipRect> {
+        self.odsijecanje
+            .then(|| ClipRect::centred_half(self.raster.width(), self.raster.height()))
+    }
+
+    /// Redraws the raster from the segments: background, then (step one of the lab's picture
+    /// when clipping) the green border, then every segment, then the pending start point.
+    fn redraw(&mut self) {
+        self.raster.draw_checkerboard();
+        let clip = self.clip_rect();
+        if let Some(r) = clip {
+            let c = r.corners();
+            for i in 0..c.len() {
+                self.raster
+                    .draw_line(c[i], c[(i + 1) % c.len()], BORDER_COLOR, None);
+            }
+        }
+        for i in 0..self.segments.len() {
+            let (p0, p1) = self.segments[i];
+            self.draw_segment(p0, p1, clip);
+        }
+        if let Some(p) = self.pending {
+            self.raster.set_pixel(p.x, p.y, PENDING_COLOR);
+        }
+    }
+
+    fn draw_segment(&mut self, p0: IVec2, p1: IVec2, clip: Option<ClipRect>) {
+        let color = if self.color_by_length {
+            // The longest segment that fits (the raster's diagonal) is red.
+            let diagonal = (self.raster.width() as f32).hypot(self.raster.height() as f32);
+            length_color(p0, p1, diagonal)
+        } else {
+            LINE_COLOR
+        };
+        // With Cohen-Sutherland the endpoints are moved into the region first and nothing is left
+        // to discard; otherwise the line algorithm tests every fragment against the region.
+        let (p0, p1, discard) = match clip {
+            Some(r) if self.cohen_sutherland => match r.cohen_sutherland(p0, p1) {
+                Some((a, b)) => (a, b, None),
+                None => return,
+            },
+            _ => (p0, p1, clip),
+        };
+        let raster = &mut self.raster;
+        let mut plot = |x, y| {
+            raster.set_pixel(x, y, color);
+        };
+        if self.antialiased {
+            self.raster
+                .draw_line_aa(p0.as_vec2(), p1.as_vec2(), color, discard);
+        } else if self.integer {
+            bresenham_int(p0, p1, discard, &mut plot);
+        } else {
+            bresenham_float(p0, p1, discard, &mut plot);
+        }
+    }
+
+    fn click(&mut self, p: IVec2) {
+        println!("click: fragment ({}, {})", p.x, p.y);
+        match self.pending.take() {
+            None => self.pending = Some(p),
+            Some(start) => {
+                self.segments.push((start, p));
+                println!(
+                    "segment {}: ({}, {}) - ({}, {})",
+                    self.segments.len(),
+                    start.x,
+                    start.y,
+                    p.x,
+                    p.y
+                );
+            }
+        }
+    }
+
+    fn key(&mut self, key: Key) -> bool {
+        let (name, value) = match key {
+            Key::Char('l') => ("colour by length", toggle(&mut self.color_by_length)),
+            Key::Char('i') => ("integer Bresenham", toggle(&mut self.integer)),
+            Key::Char('a') => ("antialiasing (Wu)", toggle(&mut self.antialiased)),
+            Key::Char('c') => (
+                "Cohen-Sutherland clipping",
+                toggle(&mut self.cohen_sutherland),
+            ),
+            Key::Char('x') => {
+                self.segments.clear();
+                self.pending = None;
+                println!("all segments deleted");
+                return true;
+            }
+            _ => return false,
+        };
+        println!("{name}: {}", on_off(value));
+        true
+    }
+}
+
+/// Flips a switch and returns its new value.
+fn toggle(b: &mut bool) -> bool {
+    *b = !*b;
+    *b
+}
+
+fn on_off(b: bool) -> &'static str {
+    if b {
+        "on"
+    } else {
+        "off"
+    }
+}
+
+impl Exercise for Vjezba1 {
+    const TITLE: &'static str = "vjezba1: lines on a raster";
+    /// The template's 97 x 97 raster of 10-pixel fragments.
+    const SIZE: (u32, u32) = (970, 970);
+    const CONTROLS: &'static [Control] = &[
+        Control {
+            keys: "left click",
+            action: "start a segment, then end it (fragments are printed)",
+        },
+        Control {
+            keys: "right click",
+            action: "toggle odsijecanje: draw only inside the centred sub-region",
+        },
+        Control {
+            keys: "L",
+            action: "extra: colour segments by their length",
+        },
+        Control {
+            keys: "I",
+            action: "extra: integer-only Bresenham instead of the float one",
+        },
+        Control {
+            keys: "A",
+            action: "extra: antialiased lines (Xiaolin Wu)",
+        },
+        Control {
+            keys: "C",
+            action: "extra: Cohen-Sutherland clipping instead of discarding fragments",
+        },
+        Control {
+            keys: "X",
+            action: "delete all segments",
+        },
+    ];
+
+    fn new(ctx: &mut Ctx) -> anyhow::Result<Self> {
+        let view = RasterView::new(ctx, DEFAULT_FRAGMENT_PX)?;
+        let (w, h) = view.raster_size(ctx);
+        Ok(Vjezba1 {
+            view,
+            raster: Grafika::new(w, h),
+            segments: Vec::new(),
+            pending: None,
+            odsijecanje: false,
+            color_by_length: false,
+            integer: false,
+            antialiased: false,
+            cohen_sutherland: false,
+        })
+    }
+
+    fn input(&mut self, ctx: &mut Ctx, event: &Input) {
+        let changed = match *event {
+            Input::MousePress {
+                button: MouseButton::Left,
+                x,
+                y,
+            } => {
+                self.click(self.view.fragment_at(ctx, x, y));
+                true
+            }
+            Input::MousePress {
+                button: MouseButton::Right,
+                ..
+            } => {
+                self.odsijecanje = !self.odsijecanje;
+                println!("odsijecanje: {}", on_off(self.odsijecanje));
+                true
+            }
+            Input::KeyPress(key) => self.key(key),
+            _ => false,
+        };
+        if changed {
+            self.view.invalidate();
+        }
+    }
+
+    fn render(&mut self, ctx: &mut Ctx) {
+        if self.view.prepare(ctx, &mut self.raster) {
+            self.redraw();
+        }
+        self.view.draw(ctx, &self.raster);
+    }
+}

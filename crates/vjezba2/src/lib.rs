@@ -1,0 +1,311 @@
+//! Lab 2, "Crtanje i popunjavanje poligona": the user clicks the vertices of a convex polygon, its
+//! edges are drawn with lab 1's Bresenham, a right click fills it with the convex scanline fill
+//! (book 4.2.4) and every further right click tests a point with the edge equations (book 4.2.3).
+//!
+//! The algorithms live in `irg_core::raster`; this crate is the interaction around them and the
+//! lab's extra tasks. The polygon is kept in fragment coordinates and the raster is redrawn from
+//! it whenever it, a switch or the window size change.
+
+use irg_core::app::{Control, Ctx, Exercise, Input, Key, MouseButton};
+use irg_core::gl::RasterView;
+use irg_core::glam::IVec2;
+use irg_core::raster::{
+    classify_point, distance_to_nearest_edge, distance_to_nearest_vertex, fill_convex,
+    interior_angle_deg, is_convex, orientation, validate, would_stay_convex, Color, Grafika,
+    Orientation, PointClass, DEFAULT_FRAGMENT_PX,
+};
+
+/// Colour of the edges while the polygon is being defined.
+pub const EDGE_COLOR: Color = Color::WHITE;
+/// Colour of the filled polygon.
+pub const FILL_COLOR: Color = Color::BLUE;
+/// A tested point outside the polygon.
+pub const OUTSIDE_COLOR: Color = Color::RED;
+/// A tested point inside the polygon or on an edge.
+pub const INSIDE_COLOR: Color = Color::GREEN;
+
+/// What the right mouse button does next.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// Left clicks add vertices; edges are shown; a right click fills.
+    Defining,
+    /// The polygon is shown filled; right clicks test points.
+    Filled,
+}
+
+/// The lab 2 exercise: the polygon, the tested points and the extras' switches.
+pub struct Vjezba2 {
+    view: RasterView,
+    /// The raster everything is drawn into.
+    pub raster: Grafika,
+    /// The polygon's vertices in click order, fragment coordinates (origin bottom-left).
+    pub vertices: Vec<IVec2>,
+    /// Defining or filled.
+    pub phase: Phase,
+    /// Points tested with right clicks after the fill, and how each was classified.
+    pub tested: Vec<(IVec2, PointClass)>,
+    /// Accept vertices that make the polygon concave (key K), to try extra questions 2.2.1.
+    pub allow_concave: bool,
+    /// Extra: print the interior angle of the last three vertices when a vertex is added (key U).
+    pub print_angles: bool,
+    /// Extra: colour the interior by the distance to the nearest vertex (key V).
+    pub shade_by_vertex: bool,
+    /// Extra: colour every fragment of the raster by its distance to the nearest edge (key E).
+    pub edge_distance_field: bool,
+    /// The last message printed for the user (a warning, a refused click, a test result), so
+    /// tests can check what the console was told.
+    pub last_message: Option<String>,
+}
+
+impl Vjezba2 {
+    /// The view that shows the raster (its upload counter is what tests look at).
+    pub fn view(&self) -> &RasterView {
+        &self.view
+    }
+
+    /// Prints a message for the user and remembers it as [`last_message`](Self::last_message).
+    fn say(&mut self, message: String) {
+        println!("{message}");
+        self.last_message = Some(message);
+    }
+
+    fn add_vertex(&mut self, p: IVec2) {
+        if self.phase == Phase::Filled {
+            self.say(
+                "the polygon is already filled: right click tests points, X starts a new polygon"
+                    .into(),
+            );
+            return;
+        }
+        if self.vertices.contains(&p) {
+            self.say(format!(
+                "({}, {}) is already a vertex; click another fragment",
+                p.x, p.y
+            ));
+            return;
+        }
+        if !self.allow_concave && !would_stay_convex(&self.vertices, p) {
+            self.say(format!(
+                "warning: vertex ({}, {}) would make the polygon concave; not added (K allows concave polygons)",
+                p.x, p.y
+            ));
+            return;
+        }
+        self.vertices.push(p);
+        let n = self.vertices.len();
+        let mut message = format!("vertex {n}: ({}, {})", p.x, p.y);
+        if let &[.., a, b, c] = self.vertices.as_slice() {
+            if (b - a).perp_dot(c - b) == 0 {
+                message.push_str("; it is collinear with the previous two vertices");
+            }
+        }
+        self.say(message);
+        if self.print_angles {
+            if let Some(angle) = interior_angle_deg(&self.vertices) {
+                println!("interior angle at vertex {}: {angle:.1} degrees", n - 1);
+            }
+        }
+    }
+
+    fn right_click(&mut self, p: IVec2) {
+        match self.phase {
+            Phase::Defining => match validate(&self.vertices) {
+                Ok(o) => {
+                    self.phase = Phase::Filled;
+                    let order = match o {
+                        Orientation::Clockwise => "clockwise",
+                        _ => "counter-clockwise",
+                    };
+                    let kind = if is_convex(&self.vertices) {
+                        "convex"
+                    } else {
+                        "concave"
+                    };
+                    self.say(format!(
+                        "filled: {} vertices, {order}, {kind}",
+                        self.vertices.len()
+                    ));
+                }
+                Err(e) => self.say(format!("cannot fill: {e}")),
+            },
+            Phase::Filled => match classify_point(&self.vertices, p) {
+                Ok(class) => {
+                    self.tested.push((p, class));
+                    let verdict = match class {
+                        PointClass::Inside => "inside",
+                        PointClass::OnEdge => "on an edge",
+                        PointClass::Outside => "outside",
+                    };
+                    self.say(format!("point ({}, {}) is {verdict}", p.x, p.y));
+                }
+                Err(e) => self.say(format!("cannot test the point: {e}")),
+            },
+        }
+    }
+
+    fn key(&mut self, key: Key) -> bool {
+        let (name, value) = match key {
+            Key::Char('k') => ("concave polygons allowed", toggle(&mut self.allow_concave)),
+            Key::Char('u') => ("interior angles printed", toggle(&mut self.print_angles)),
+            Key::Char('v') => (
+                "interior by distance to the nearest vertex",
+                toggle(&mut self.shade_by_vertex),
+            ),
+            Key::Char('e') => (
+                "raster by distance to the nearest edge",
+                toggle(&mut self.edge_distance_field),
+            ),
+            Key::Char('x') => {
+                self.vertices.clear();
+                self.tested.clear();
+                self.phase = Phase::Defining;
+                self.say("cleared: click the vertices of a new polygon".into());
+                return true;
+            }
+            _ => return false,
+        };
+        println!("{name}: {}", if value { "on" } else { "off" });
+        true
+    }
+
+    /// Redraws the raster from the polygon: background (or the edge-distance field), then the
+    /// edges while defining or the fill once filled, then the tested points.
+    fn redraw(&mut self) {
+        let (w, h) = (self.raster.width(), self.raster.height());
+        // Distances are shown relative to a part of the raster's smaller side: a quarter for the
+        // field around the edges, half inside (a vertex is at most about that far), so a typical
+        // polygon gets a full gradient.
+        let side = w.min(h).max(4) as f32;
+        let (edge_scale, vertex_scale) = (side / 4.0, side / 2.0);
+        let vertices = &self.vertices;
+        if self.edge_distance_field && vertices.len() >= 2 {
+            for y in 0..h as i32 {
+                self.raster.fill_span_with(y, 0, w as i32 - 1, |x, y| {
+                    let p = IVec2::new(x, y).as_vec2();
+                    let d = distance_to_nearest_edge(vertices, p).unwrap_or(0.0);
+                    // Dimmed, so it stays a background for the polygon and the test points.
+                    Color::BLACK.lerp(Color::ramp(d / edge_scale), 0.6)
+                });
+            }
+        } else {
+            self.raster.draw_checkerboard();
+        }
+        match self.phase {
+            Phase::Defining => {
+                let n = vertices.len();
+                // The closing edge is drawn too once there is a polygon to close.
+                let edges = if n >= 3 { n } else { n.saturating_sub(1) };
+                for i in 0..edges {
+                    self.raster
+                        .draw_line(vertices[i], vertices[(i + 1) % n], EDGE_COLOR, None);
+                }
+                if n == 1 {
+                    self.raster
+                        .set_pixel(vertices[0].x, vertices[0].y, EDGE_COLOR);
+                }
+            }
+            Phase::Filled => {
+                let raster = &mut self.raster;
+                let shade = self.shade_by_vertex;
+                // Validated when the phase changed; a failure here would only leave it unfilled.
+                let _ = fill_convex(vertices, Some(raster.bounds()), |y, l, d| {
+                    if shade {
+                        raster.fill_span_with(y, l, d, |x, y| {
+                            let p = IVec2::new(x, y).as_vec2();
+                            Color::ramp(
+                                distance_to_nearest_vertex(vertices, p).unwrap_or(0.0)
+                                    / vertex_scale,
+                            )
+                        });
+                    } else {
+                        raster.fill_span(y, l, d, FILL_COLOR);
+                    }
+                });
+            }
+        }
+        for &(p, class) in &self.tested {
+            let c = if class == PointClass::Outside {
+                OUTSIDE_COLOR
+            } else {
+                INSIDE_COLOR
+            };
+            self.raster.set_pixel(p.x, p.y, c);
+        }
+    }
+
+    /// The order of the vertices so far (lab 2 question 3).
+    pub fn orientation(&self) -> Orientation {
+        orientation(&self.vertices)
+    }
+}
+
+/// Flips a switch and returns its new value.
+fn toggle(b: &mut bool) -> bool {
+    *b = !*b;
+    *b
+}
+
+impl Exercise for Vjezba2 {
+    const TITLE: &'static str = "vjezba2: polygons";
+    /// The template's 97 x 97 raster of 10-pixel fragments.
+    const SIZE: (u32, u32) = (970, 970);
+    const CONTROLS: &'static [Control] = &[
+        Control { keys: "left click", action: "add a vertex (refused with a warning if it makes the polygon concave)" },
+        Control { keys: "right click", action: "first: fill the polygon; then: test the point (red outside, green inside/on an edge)" },
+        Control { keys: "K", action: "allow concave polygons (extra questions 2.2.1)" },
+        Control { keys: "U", action: "extra: print the interior angle of the last three vertices" },
+        Control { keys: "V", action: "extra: colour the interior by distance to the nearest vertex" },
+        Control { keys: "E", action: "extra: colour the whole raster by distance to the nearest edge" },
+        Control { keys: "X", action: "clear everything and start a new polygon" },
+    ];
+
+    fn new(ctx: &mut Ctx) -> anyhow::Result<Self> {
+        let view = RasterView::new(ctx, DEFAULT_FRAGMENT_PX)?;
+        let (w, h) = view.raster_size(ctx);
+        Ok(Vjezba2 {
+            view,
+            raster: Grafika::new(w, h),
+            vertices: Vec::new(),
+            phase: Phase::Defining,
+            tested: Vec::new(),
+            allow_concave: false,
+            print_angles: false,
+            shade_by_vertex: false,
+            edge_distance_field: false,
+            last_message: None,
+        })
+    }
+
+    fn input(&mut self, ctx: &mut Ctx, event: &Input) {
+        let changed = match *event {
+            Input::MousePress {
+                button: MouseButton::Left,
+                x,
+                y,
+            } => {
+                self.add_vertex(self.view.fragment_at(ctx, x, y));
+                true
+            }
+            Input::MousePress {
+                button: MouseButton::Right,
+                x,
+                y,
+            } => {
+                self.right_click(self.view.fragment_at(ctx, x, y));
+                true
+            }
+            Input::KeyPress(key) => self.key(key),
+            _ => false,
+        };
+        if changed {
+            self.view.invalidate();
+        }
+    }
+
+    fn render(&mut self, ctx: &mut Ctx) {
+        if self.view.prepare(ctx, &mut self.raster) {
+            self.redraw();
+        }
+        self.view.draw(ctx, &self.raster);
+    }
+}

@@ -1,0 +1,308 @@
+//! The GPU copy of the drawing: buffers re-sent only when the drawing changes, and the draw calls.
+//!
+//! The vertex buffers hold one slot more than there are clicks: the last slot is the mouse
+//! pointer, the third vertex of the rubber-band triangle, rewritten alone with `glBufferSubData`.
+//! The element buffer holds, one after the other: the triangle indices (`GL_TRIANGLES`), the strip
+//! indices (`GL_TRIANGLE_STRIP`) and the rubber-band triangle (the last two clicks and the pointer).
+
+use std::rc::Rc;
+
+use anyhow::Context as _;
+use irg_core::gl::as_bytes;
+use irg_core::glam::{Vec2, Vec3};
+use irg_core::glow::{self, HasContext};
+
+use crate::drawing::Drawing;
+
+/// How the triangles are drawn (key S cycles).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DrawMode {
+    /// `glDrawElements` + `GL_TRIANGLES`: what the lab asks for.
+    Triangles,
+    /// Extra: `glDrawElements` + `GL_TRIANGLE_STRIP`.
+    ElementStrip,
+    /// Extra: `glDrawArrays` + `GL_TRIANGLE_STRIP`.
+    ArrayStrip,
+}
+
+impl DrawMode {
+    /// The next mode of the cycle.
+    pub fn next(self) -> DrawMode {
+        match self {
+            DrawMode::Triangles => DrawMode::ElementStrip,
+            DrawMode::ElementStrip => DrawMode::ArrayStrip,
+            DrawMode::ArrayStrip => DrawMode::Triangles,
+        }
+    }
+
+    /// The GL calls this mode makes.
+    pub fn describe(self) -> &'static str {
+        match self {
+            DrawMode::Triangles => "glDrawElements + GL_TRIANGLES",
+            DrawMode::ElementStrip => "glDrawElements + GL_TRIANGLE_STRIP",
+            DrawMode::ArrayStrip => "glDrawArrays + GL_TRIANGLE_STRIP",
+        }
+    }
+}
+
+const VEC2_BYTES: usize = std::mem::size_of::<Vec2>();
+const VEC3_BYTES: usize = std::mem::size_of::<Vec3>();
+const INDEX_BYTES: usize = std::mem::size_of::<u32>();
+
+/// Two triangles covering the unit square, for the colour square (`glDrawArrays`).
+const UNIT_SQUARE: [f32; 12] = [0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0];
+
+/// GL objects of the exercise and counters of what was sent to them.
+pub struct Gpu {
+    gl: Rc<glow::Context>,
+    vao: glow::VertexArray,
+    positions: glow::Buffer,
+    colors: glow::Buffer,
+    elements: glow::Buffer,
+    square_vao: glow::VertexArray,
+    square_vbo: glow::Buffer,
+    /// Clicks in the buffers now (the pointer slot comes after them).
+    vertices: usize,
+    uploads: u32,
+    pointer_uploads: u32,
+}
+
+impl Gpu {
+    /// Creates the VAOs and buffers; the drawing's buffers stay empty until [`Gpu::upload`].
+    pub fn new(gl: &Rc<glow::Context>) -> anyhow::Result<Gpu> {
+        // SAFETY: objects are created on the current context and configured before any draw.
+        unsafe {
+            let vao = gl.create_vertex_array().map_err(anyhow::Error::msg)?;
+            gl.bind_vertex_array(Some(vao));
+            let positions = gl.create_buffer().map_err(anyhow::Error::msg)?;
+            gl.bind_buffer(glow::ARRAY_BUFFER, Some(positions));
+            gl.enable_vertex_attrib_array(0);
+            gl.vertex_attrib_pointer_f32(0, 2, glow::FLOAT, false, VEC2_BYTES as i32, 0);
+            let colors = gl.create_buffer().map_err(anyhow::Error::msg)?;
+            gl.bind_buffer(glow::ARRAY_BUFFER, Some(colors));
+            gl.enable_vertex_attrib_array(1);
+            gl.vertex_attrib_pointer_f32(1, 3, glow::FLOAT, false, VEC3_BYTES as i32, 0);
+            // The element buffer binding is VAO state: bind it while the VAO is bound.
+            let elements = gl.create_buffer().map_err(anyhow::Error::msg)?;
+            gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(elements));
+
+            let square_vao = gl.create_vertex_array().map_err(anyhow::Error::msg)?;
+            gl.bind_vertex_array(Some(square_vao));
+            let square_vbo = gl.create_buffer().map_err(anyhow::Error::msg)?;
+            gl.bind_buffer(glow::ARRAY_BUFFER, Some(square_vbo));
+            gl.buffer_data_u8_slice(
+                glow::ARRAY_BUFFER,
+                as_bytes(&UNIT_SQUARE),
+                glow::STATIC_DRAW,
+            );
+            gl.enable_vertex_attrib_array(0);
+            gl.vertex_attrib_pointer_f32(0, 2, glow::FLOAT, false, 2 * 4, 0);
+            gl.bind_vertex_array(None);
+            Ok::<_, anyhow::Error>(Gpu {
+                gl: Rc::clone(gl),
+                vao,
+                positions,
+                colors,
+                elements,
+                square_vao,
+                square_vbo,
+                vertices: 0,
+                uploads: 0,
+                pointer_uploads: 0,
+            })
+        }
+        .context("creating the buffers of vjezba3")
+    }
+
+    /// How many times the drawing was sent with `glBufferData` (once per change, not per frame).
+    pub fn uploads(&self) -> u32 {
+        self.uploads
+    }
+
+    /// How many times the pointer vertex alone was rewritten with `glBufferSubData`.
+    pub fn pointer_uploads(&self) -> u32 {
+        self.pointer_uploads
+    }
+
+    /// Byte offset of the strip indices in the element buffer.
+    fn strip_offset(&self) -> i32 {
+        (3 * self.vertices.saturating_sub(2) * INDEX_BYTES) as i32
+    }
+
+    /// Byte offset of the rubber-band triangle in the element buffer.
+    fn rubber_offset(&self) -> i32 {
+        self.strip_offset() + (self.vertices * INDEX_BYTES) as i32
+    }
+
+    /// Sends the whole drawing (`glBufferData`), leaving room for the pointer vertex, which it
+    /// then writes with [`Gpu::update_pointer`].
+    pub fn upload(&mut self, drawing: &Drawing, pointer: Vec2, pointer_color: Vec3) {
+        let n = drawing.len();
+        let mut elements: Vec<u32> = drawing.indices().to_vec();
+        elements.extend(drawing.strip_indices());
+        if n >= 2 {
+            elements.extend_from_slice(&[n as u32 - 2, n as u32 - 1, n as u32]);
+        }
+        let gl = &self.gl;
+        // SAFETY: buffers of this context; sizes match the slices written into them.
+        unsafe {
+            gl.bind_vertex_array(Some(self.vao));
+            gl.bind_buffer(glow::ARRAY_BUFFER, Some(self.positions));
+            gl.buffer_data_size(
+                glow::ARRAY_BUFFER,
+                ((n + 1) * VEC2_BYTES) as i32,
+                glow::DYNAMIC_DRAW,
+            );
+            gl.buffer_sub_data_u8_slice(glow::ARRAY_BUFFER, 0, as_bytes(drawing.positions()));
+            gl.bind_buffer(glow::ARRAY_BUFFER, Some(self.colors));
+            gl.buffer_data_size(
+                glow::ARRAY_BUFFER,
+                ((n + 1) * VEC3_BYTES) as i32,
+                glow::DYNAMIC_DRAW,
+            );
+            gl.buffer_sub_data_u8_slice(glow::ARRAY_BUFFER, 0, as_bytes(drawing.colors()));
+            gl.buffer_data_u8_slice(
+                glow::ELEMENT_ARRAY_BUFFER,
+                as_bytes(&elements),
+                glow::DYNAMIC_DRAW,
+            );
+            gl.bind_vertex_array(None);
+        }
+        self.vertices = n;
+        self.uploads += 1;
+        self.update_pointer(pointer, pointer_color);
+    }
+
+    /// Rewrites only the pointer vertex (position and colour) with `glBufferSubData`.
+    pub fn update_pointer(&mut self, pointer: Vec2, color: Vec3) {
+        let gl = &self.gl;
+        // SAFETY: the slot after the clicks exists since `upload` sized the buffers for it.
+        unsafe {
+            gl.bind_buffer(glow::ARRAY_BUFFER, Some(self.positions));
+            gl.buffer_sub_data_u8_slice(
+                glow::ARRAY_BUFFER,
+                (self.vertices * VEC2_BYTES) as i32,
+                as_bytes(&[pointer]),
+            );
+            gl.bind_buffer(glow::ARRAY_BUFFER, Some(self.colors));
+            gl.buffer_sub_data_u8_slice(
+                glow::ARRAY_BUFFER,
+                (self.vertices * VEC3_BYTES) as i32,
+                as_bytes(&[color]),
+            );
+        }
+        self.pointer_uploads += 1;
+    }
+
+    /// Draws the triangles in `mode` with the bound program.
+    pub fn draw_triangles(&self, mode: DrawMode) {
+        let n = self.vertices as i32;
+        if n < 3 {
+            return;
+        }
+        let gl = &self.gl;
+        // SAFETY: counts and offsets stay inside the buffers written by `upload`.
+        unsafe {
+            gl.bind_vertex_array(Some(self.vao));
+            match mode {
+                DrawMode::Triangles => {
+                    gl.draw_elements(glow::TRIANGLES, 3 * (n - 2), glow::UNSIGNED_INT, 0)
+                }
+                DrawMode::ElementStrip => gl.draw_elements(
+                    glow::TRIANGLE_STRIP,
+                    n,
+                    glow::UNSIGNED_INT,
+                    self.strip_offset(),
+                ),
+                DrawMode::ArrayStrip => gl.draw_arrays(glow::TRIANGLE_STRIP, 0, n),
+            }
+        }
+    }
+
+    /// Draws the rubber-band triangle (last two clicks and the pointer) with the bound program.
+    pub fn draw_rubber_band(&self) {
+        if self.vertices < 2 {
+            return;
+        }
+        // SAFETY: the last three elements exist once there are two clicks.
+        unsafe {
+            self.gl.bind_vertex_array(Some(self.vao));
+            self.gl
+                .draw_elements(glow::TRIANGLES, 3, glow::UNSIGNED_INT, self.rubber_offset());
+        }
+    }
+
+    /// Draws the clicks as a `GL_LINE_STRIP` (`glDrawArrays`) with the bound program.
+    pub fn draw_line_strip(&self) {
+        if self.vertices < 2 {
+            return;
+        }
+        // SAFETY: the first `vertices` slots hold the clicks.
+        unsafe {
+            self.gl.bind_vertex_array(Some(self.vao));
+            self.gl
+                .draw_arrays(glow::LINE_STRIP, 0, self.vertices as i32);
+        }
+    }
+
+    /// Draws the unit square (`glDrawArrays` + `GL_TRIANGLES`) with the bound program.
+    pub fn draw_square(&self) {
+        // SAFETY: six vertices were written in `new`.
+        unsafe {
+            self.gl.bind_vertex_array(Some(self.square_vao));
+            self.gl.draw_arrays(glow::TRIANGLES, 0, 6);
+            self.gl.bind_vertex_array(None);
+        }
+    }
+
+    /// Reads the element buffer back from the GPU (for tests: what is really there).
+    pub fn read_elements(&self) -> Vec<u32> {
+        let len = self.strip_offset() as usize / INDEX_BYTES
+            + self.vertices
+            + if self.vertices >= 2 { 3 } else { 0 };
+        let mut bytes = vec![0u8; len * INDEX_BYTES];
+        // SAFETY: reads exactly the bytes `upload` wrote.
+        unsafe {
+            self.gl.bind_vertex_array(Some(self.vao));
+            self.gl
+                .get_buffer_sub_data(glow::ELEMENT_ARRAY_BUFFER, 0, &mut bytes);
+            self.gl.bind_vertex_array(None);
+        }
+        bytes
+            .chunks_exact(INDEX_BYTES)
+            .map(|c| u32::from_ne_bytes([c[0], c[1], c[2], c[3]]))
+            .collect()
+    }
+
+    /// Reads the position buffer back from the GPU, pointer slot included (for tests).
+    pub fn read_positions(&self) -> Vec<Vec2> {
+        let mut bytes = vec![0u8; (self.vertices + 1) * VEC2_BYTES];
+        // SAFETY: reads exactly the bytes `upload` sized.
+        unsafe {
+            self.gl
+                .bind_buffer(glow::ARRAY_BUFFER, Some(self.positions));
+            self.gl
+                .get_buffer_sub_data(glow::ARRAY_BUFFER, 0, &mut bytes);
+        }
+        bytes
+            .chunks_exact(VEC2_BYTES)
+            .map(|c| {
+                let f = |i: usize| f32::from_ne_bytes([c[i], c[i + 1], c[i + 2], c[i + 3]]);
+                Vec2::new(f(0), f(4))
+            })
+            .collect()
+    }
+}
+
+impl Drop for Gpu {
+    fn drop(&mut self) {
+        // SAFETY: the runner drops the exercise while its context is still current.
+        unsafe {
+            self.gl.delete_vertex_array(self.vao);
+            self.gl.delete_vertex_array(self.square_vao);
+            for b in [self.positions, self.colors, self.elements, self.square_vbo] {
+                self.gl.delete_buffer(b);
+            }
+        }
+    }
+}
