@@ -36,9 +36,11 @@ impl GlErrorCounter {
             // Synchronous output puts the message on the stack of the call that caused it.
             gl.enable(glow::DEBUG_OUTPUT_SYNCHRONOUS);
             gl.debug_message_callback(move |source, kind, id, severity, message| {
-                // Compile and link failures come back as ShaderError values with file:line; only
-                // errors of the API itself count here.
-                if kind == glow::DEBUG_TYPE_ERROR && source != glow::DEBUG_SOURCE_SHADER_COMPILER {
+                if source == glow::DEBUG_SOURCE_SHADER_COMPILER {
+                    // Compile and link failures come back as ShaderError values with file:line;
+                    // only errors of the API itself count as GL errors.
+                    log::debug!("GL shader compiler: {message}");
+                } else if kind == glow::DEBUG_TYPE_ERROR {
                     counter.add(1);
                     log::error!("GL error {id}: {message}");
                 } else if severity == glow::DEBUG_SEVERITY_HIGH
