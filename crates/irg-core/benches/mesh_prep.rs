@@ -1,1 +1,189 @@
-fn main() {}
+//! Mesh preparation against the assimp import it follows (DESIGN.md §8, issue 5): a generated OBJ
+//! of about a million triangles is (a) imported by assimp (`load_model`), then (b) prepared by our
+//! code as `Mesh::new` does before the upload: meshes merged, vertex normals by formula 8.1, lab 4's
+//! normalisation applied to the positions, attributes interleaved. Both are timed in the same run
+//! and the ratio ours / import is printed; the goal is below 25 %. CPU only, no GL.
+//!
+//! Criterion then times the stages of (b) separately, with few samples. Without `--bench` (as
+//! `cargo test --benches` runs it) a small mesh is used, so the smoke run stays quick.
+
+use std::fs::File;
+use std::hint::black_box;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use criterion::{criterion_group, Criterion, Throughput};
+use irg_core::assets::import::{load_model, MeshData, ModelData};
+use irg_core::geometry::{normalization_matrix, vertex_normals, Aabb};
+use irg_core::glam::Vec3;
+use irg_core::scene::{interleave, merge_meshes};
+
+/// Quads per side of the grid: 2 * 708^2 = 1,002,528 triangles.
+const QUADS: usize = 708;
+/// Quads per side for the quick run without `--bench`.
+const QUADS_SMOKE: usize = 40;
+
+/// Writes a gently waved grid of `n` x `n` quads, two triangles each, as `v` and `f` lines (no
+/// normals: the importer leaves them to us, as for a file without `vn`).
+fn write_grid(path: &Path, n: usize) -> std::io::Result<()> {
+    let mut out = BufWriter::new(File::create(path)?);
+    let step = 10.0 / n as f32;
+    for j in 0..=n {
+        for i in 0..=n {
+            let (x, y) = (i as f32 * step, j as f32 * step);
+            let z = 0.3 * (x * 1.7).sin() * (y * 1.3).cos();
+            writeln!(out, "v {x:.5} {y:.5} {z:.5}")?;
+        }
+    }
+    let id = |i: usize, j: usize| j * (n + 1) + i + 1;
+    for j in 0..n {
+        for i in 0..n {
+            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            writeln!(out, "f {a} {b} {c}\nf {a} {c} {d}")?;
+        }
+    }
+    out.flush()
+}
+
+/// Our part: what `Mesh::new` (and `Mesh::normalize`) compute on the CPU before the upload.
+fn prepare(model: &ModelData) -> Vec<f32> {
+    let mut mesh = merge_meshes(model);
+    let normals = normals_of(&mesh);
+    normalise(&mut mesh.positions);
+    interleave(&mesh.positions, &normals, &mesh.uvs, &mesh.tangents)
+}
+
+fn normals_of(mesh: &MeshData) -> Vec<Vec3> {
+    vertex_normals(&mesh.positions, &mesh.indices).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Lab 4.3: one matrix from the bounding box, applied to every position.
+fn normalise(positions: &mut [Vec3]) {
+    let bounds = Aabb::from_points(positions).unwrap_or_else(|e| panic!("{e}"));
+    let m = normalization_matrix(&bounds).unwrap_or_else(|e| panic!("{e}"));
+    for p in positions {
+        *p = m.transform_point3(*p);
+    }
+}
+
+/// Best of `runs` timings: the least disturbed measurement.
+fn best_of(runs: usize, mut f: impl FnMut()) -> Duration {
+    (0..runs)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed()
+        })
+        .min()
+        .unwrap_or_default()
+}
+
+struct Fixture {
+    dir: PathBuf,
+    path: PathBuf,
+    model: ModelData,
+}
+
+impl Fixture {
+    fn new(quads: usize) -> Fixture {
+        let dir = std::env::temp_dir().join(format!("irg-mesh-prep-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+        let path = dir.join("grid.obj");
+        let t = Instant::now();
+        write_grid(&path, quads).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let bytes = std::fs::metadata(&path).map_or(0, |m| m.len());
+        println!(
+            "wrote {} ({:.1} MB) in {:?}",
+            path.display(),
+            bytes as f64 / 1e6,
+            t.elapsed()
+        );
+        let model = load_model(&path).unwrap_or_else(|e| panic!("{e}"));
+        Fixture { dir, path, model }
+    }
+
+    fn triangles(&self) -> usize {
+        self.model.meshes.iter().map(MeshData::triangle_count).sum()
+    }
+}
+
+impl Drop for Fixture {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+fn print_ratio(fx: &Fixture, runs: usize) {
+    let import = best_of(runs, || {
+        black_box(load_model(black_box(&fx.path)).unwrap_or_else(|e| panic!("{e}")));
+    });
+    let ours = best_of(runs.max(3), || {
+        black_box(prepare(black_box(&fx.model)));
+    });
+    let vertices: usize = fx.model.meshes.iter().map(|m| m.positions.len()).sum();
+    println!(
+        "mesh_prep: {} triangles, {vertices} vertices: assimp import {import:?}, our preparation {ours:?}",
+        fx.triangles()
+    );
+    let ratio = ours.as_secs_f64() / import.as_secs_f64();
+    println!(
+        "mesh_prep: ratio ours/import = {:.1} % (goal < 25 %: {})",
+        ratio * 100.0,
+        if ratio < 0.25 { "met" } else { "MISSED" }
+    );
+}
+
+fn bench_stages(c: &mut Criterion, fx: &Fixture) {
+    let mut group = c.benchmark_group("mesh_prep");
+    group.throughput(Throughput::Elements(fx.triangles() as u64));
+    let merged = merge_meshes(&fx.model);
+    let normals = normals_of(&merged);
+    group.bench_function("merge_meshes", |b| {
+        b.iter(|| merge_meshes(black_box(&fx.model)))
+    });
+    group.bench_function("vertex_normals", |b| {
+        b.iter(|| normals_of(black_box(&merged)))
+    });
+    group.bench_function("normalise", |b| {
+        let mut positions = merged.positions.clone();
+        b.iter(|| normalise(black_box(&mut positions)))
+    });
+    group.bench_function("interleave", |b| {
+        b.iter(|| {
+            interleave(
+                black_box(&merged.positions),
+                &normals,
+                &merged.uvs,
+                &merged.tangents,
+            )
+        })
+    });
+    group.bench_function("all_of_ours", |b| b.iter(|| prepare(black_box(&fx.model))));
+    group.finish();
+}
+
+fn config() -> Criterion {
+    Criterion::default()
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(1))
+}
+
+fn benches(c: &mut Criterion) {
+    let bench = std::env::args().any(|a| a == "--bench");
+    let fx = Fixture::new(if bench { QUADS } else { QUADS_SMOKE });
+    print_ratio(&fx, if bench { 3 } else { 1 });
+    bench_stages(c, &fx);
+}
+
+criterion_group! {
+    name = group;
+    config = config();
+    targets = benches
+}
+
+fn main() {
+    group();
+    Criterion::default().configure_from_args().final_summary();
+}

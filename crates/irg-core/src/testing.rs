@@ -232,41 +232,6 @@ pub fn rgb8(c: [f32; 3]) -> [u8; 4] {
     [q(c[0]), q(c[1]), q(c[2]), 255]
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn comparison_respects_tolerance_and_budget() {
-        let a = RgbaImage::from_pixel(10, 10, Rgba([100, 100, 100, 255]));
-        let mut b = a.clone();
-        b.put_pixel(0, 0, Rgba([105, 100, 100, 255]));
-        assert!(compare(&a, &b, Tolerance::default()).is_ok());
-        b.put_pixel(1, 0, Rgba([200, 100, 100, 255]));
-        assert!(compare(&a, &b, Tolerance::default()).is_err());
-        assert!(compare(
-            &a,
-            &b,
-            Tolerance {
-                channel: 8,
-                budget: 0.02
-            }
-        )
-        .is_ok());
-        let c = RgbaImage::new(5, 5);
-        assert!(compare(&a, &c, Tolerance::default())
-            .unwrap_err()
-            .contains("size"));
-    }
-
-    #[test]
-    fn colour_helpers() {
-        assert_eq!(rgb8([0.5, 1.0, 1.0]), [128, 255, 255, 255]);
-        assert!(near([1, 2, 3, 0], [3, 2, 1, 255], 2));
-        assert!(!near([1, 2, 3, 0], [4, 2, 1, 255], 2));
-    }
-}
-
 /// The baseline of frame-time measurements: a frame that only clears (and is read back).
 pub struct EmptyFrame;
 
@@ -336,4 +301,39 @@ pub fn report_frame_time<E: Exercise>(size: (u32, u32), script: &str, frames: u3
         1000.0 / ms(empty),
         ms(full) / ms(empty)
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn comparison_respects_tolerance_and_budget() {
+        let a = RgbaImage::from_pixel(10, 10, Rgba([100, 100, 100, 255]));
+        let mut b = a.clone();
+        b.put_pixel(0, 0, Rgba([105, 100, 100, 255]));
+        assert!(compare(&a, &b, Tolerance::default()).is_ok());
+        b.put_pixel(1, 0, Rgba([200, 100, 100, 255]));
+        assert!(compare(&a, &b, Tolerance::default()).is_err());
+        assert!(compare(
+            &a,
+            &b,
+            Tolerance {
+                channel: 8,
+                budget: 0.02
+            }
+        )
+        .is_ok());
+        let c = RgbaImage::new(5, 5);
+        assert!(compare(&a, &c, Tolerance::default())
+            .unwrap_err()
+            .contains("size"));
+    }
+
+    #[test]
+    fn colour_helpers() {
+        assert_eq!(rgb8([0.5, 1.0, 1.0]), [128, 255, 255, 255]);
+        assert!(near([1, 2, 3, 0], [3, 2, 1, 255], 2));
+        assert!(!near([1, 2, 3, 0], [4, 2, 1, 255], 2));
+    }
 }

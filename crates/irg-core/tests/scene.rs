@@ -1,0 +1,207 @@
+//! The scene classes of lab 4 on an offscreen context: `Mesh` loads the manual's cube with outward
+//! faces, normalises a known box to the expected matrix and bounds, re-sends its vertices once per
+//! change, and `Renderer` draws objects sharing a mesh and a shader as one group.
+
+use std::path::PathBuf;
+
+use irg_core::app::{Ctx, Exercise};
+use irg_core::assets::Assets;
+use irg_core::geometry::{classify_point_convex, planes_of, BodyPoint};
+use irg_core::gl::Shader;
+use irg_core::glam::{Mat4, Quat, Vec3};
+use irg_core::scene::{DrawStats, Mesh, Object, Renderer};
+use irg_core::testing::{self, TestRun};
+
+/// Only provides the context and one shader; the tests build meshes on its context themselves.
+struct Probe {
+    shader: Shader,
+}
+
+impl Exercise for Probe {
+    const TITLE: &'static str = "scene test";
+
+    fn new(ctx: &mut Ctx) -> anyhow::Result<Self> {
+        Ok(Probe {
+            shader: ctx.load_shader(&["common/solid.vert", "common/solid.frag"])?,
+        })
+    }
+
+    fn render(&mut self, _ctx: &mut Ctx) {}
+}
+
+fn start() -> Option<TestRun<Probe>> {
+    testing::run::<Probe>(Some((64, 64)), "")
+}
+
+fn resource(name: &str) -> PathBuf {
+    Assets::locate()
+        .and_then(|a| a.resource(name))
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Writes an OBJ of the box `[min, max]` (8 vertices, 12 triangles counter-clockwise from
+/// outside, the layout of the manual's `kocka.obj`) into a fresh temporary folder.
+fn write_box(name: &str, min: Vec3, max: Vec3) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("irg-scene-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut obj = String::new();
+    for (x, y, z) in [
+        (0, 0, 0),
+        (0, 0, 1),
+        (1, 0, 0),
+        (1, 0, 1),
+        (1, 1, 0),
+        (1, 1, 1),
+        (0, 1, 0),
+        (0, 1, 1),
+    ] {
+        let pick = |bit: i32, lo: f32, hi: f32| if bit == 0 { lo } else { hi };
+        obj += &format!(
+            "v {} {} {}\n",
+            pick(x, min.x, max.x),
+            pick(y, min.y, max.y),
+            pick(z, min.z, max.z)
+        );
+    }
+    for f in [
+        "1 3 2", "3 4 2", "3 5 4", "5 6 4", "5 7 6", "7 8 6", "7 1 8", "1 2 8", "1 5 3", "1 7 5",
+        "2 4 6", "2 6 8",
+    ] {
+        obj += &format!("f {f}\n");
+    }
+    let path = dir.join(format!("{name}.obj"));
+    std::fs::write(&path, obj).unwrap();
+    path
+}
+
+#[test]
+fn kocka_has_eight_vertices_and_twelve_outward_triangles() {
+    let Some(run) = start() else { return };
+    let (mesh, _material) = Mesh::load(run.run.ctx().gl_rc(), &resource("kocka.obj")).unwrap();
+    assert_eq!(mesh.positions().len(), 8);
+    assert_eq!(mesh.triangle_count(), 12);
+    let mut distinct = mesh.positions().to_vec();
+    distinct.sort_by(|a, b| a.to_array().partial_cmp(&b.to_array()).unwrap());
+    distinct.dedup();
+    assert_eq!(distinct.len(), 8, "{distinct:?}");
+    // Outward normals (formula 4.2 on counter-clockwise faces) put the centre below every plane.
+    let planes = planes_of(mesh.positions(), mesh.indices()).unwrap();
+    assert_eq!(planes.len(), 12);
+    let centre = mesh.bounding_box().unwrap().centre();
+    assert_eq!(centre, Vec3::splat(0.5));
+    for (k, plane) in planes.iter().enumerate() {
+        assert!(
+            plane.signed_distance(centre) < -0.49,
+            "triangle {k} faces inwards: {plane:?}"
+        );
+    }
+    assert_eq!(
+        classify_point_convex(&planes, centre, 1e-5),
+        BodyPoint::Inside
+    );
+    drop(mesh);
+    assert_eq!(run.gl_errors(), 0);
+}
+
+#[test]
+fn normalising_a_known_box_gives_the_expected_matrix_and_bounds() {
+    let Some(run) = start() else { return };
+    // Box [2, 6] x [0, 2] x [-1, 0]: centre (4, 1, -0.5), M = 4, so scale 2/M = 0.5.
+    let path = write_box("known", Vec3::new(2.0, 0.0, -1.0), Vec3::new(6.0, 2.0, 0.0));
+    let (mut mesh, _) = Mesh::load(run.run.ctx().gl_rc(), &path).unwrap();
+    let before = mesh.uploads();
+    let m = mesh.normalize().unwrap();
+    let expected =
+        Mat4::from_scale(Vec3::splat(0.5)) * Mat4::from_translation(Vec3::new(-4.0, -1.0, 0.5));
+    assert!(m.abs_diff_eq(expected, 1e-6), "{m} vs {expected}");
+    let b = mesh.bounding_box().unwrap();
+    assert!(
+        b.min.abs_diff_eq(Vec3::new(-1.0, -0.5, -0.25), 1e-6),
+        "{b:?}"
+    );
+    assert!(b.max.abs_diff_eq(Vec3::new(1.0, 0.5, 0.25), 1e-6), "{b:?}");
+    assert_eq!(
+        mesh.uploads(),
+        before + 1,
+        "normalising re-sends the vertices once"
+    );
+    // Normalising again changes nothing: the box already is centred with M = 2.
+    assert!(mesh.normalize().unwrap().abs_diff_eq(Mat4::IDENTITY, 1e-6));
+    drop(mesh);
+    let _ = std::fs::remove_dir_all(path.parent().unwrap());
+    assert_eq!(run.gl_errors(), 0);
+}
+
+#[test]
+fn apply_transform_rewrites_the_data_and_uploads_once() {
+    let Some(mut run) = start() else { return };
+    let (mut mesh, _) = Mesh::load(run.run.ctx().gl_rc(), &resource("kocka.obj")).unwrap();
+    let (positions, normals) = (mesh.positions().to_vec(), mesh.normals().to_vec());
+    assert_eq!(mesh.uploads(), 1, "one upload when the mesh is made");
+    let turn = Quat::from_rotation_y(std::f32::consts::FRAC_PI_2);
+    let m = Mat4::from_translation(Vec3::new(1.0, 2.0, 3.0))
+        * Mat4::from_quat(turn)
+        * Mat4::from_scale(Vec3::splat(3.0));
+    mesh.apply_transform(m);
+    assert_eq!(mesh.uploads(), 2);
+    for (i, (p, n)) in positions.iter().zip(&normals).enumerate() {
+        assert!(mesh.positions()[i].abs_diff_eq(m.transform_point3(*p), 1e-5));
+        // Uniform scale and a rotation: the normal only turns and stays unit length.
+        assert!(
+            mesh.normals()[i].abs_diff_eq(turn * *n, 1e-5),
+            "{} vs {}",
+            mesh.normals()[i],
+            turn * *n
+        );
+    }
+    // Frames draw without sending anything again.
+    run.script("frames 3");
+    assert_eq!(mesh.uploads(), 2);
+    drop(mesh);
+    assert_eq!(run.gl_errors(), 0);
+}
+
+#[test]
+fn renderer_groups_objects_sharing_mesh_and_shader() {
+    let Some(run) = start() else { return };
+    let gl = run.run.ctx().gl_rc();
+    let shader = run.exercise().shader.clone();
+    let mut renderer = Renderer::new();
+    let cube = renderer.add_mesh(Mesh::load(gl, &resource("kocka.obj")).unwrap().0);
+    let mut left = Object::new(cube, shader.clone());
+    left.transform.position = Vec3::new(-2.0, 0.0, 0.0);
+    let right = Object::new(cube, shader.clone());
+    renderer.add(left);
+    renderer.add(right);
+    let (view, projection) = (Mat4::IDENTITY, Mat4::IDENTITY);
+    let mut per_group = 0;
+    let stats = renderer.draw(&view, &projection, |_| per_group += 1);
+    assert_eq!(
+        stats,
+        DrawStats {
+            groups: 1,
+            draws: 2
+        }
+    );
+    assert_eq!(per_group, 1);
+    // Another mesh with the same shader makes a second group, wherever it was added.
+    let other = renderer.add_mesh(Mesh::load(gl, &resource("scene/cube_uv.obj")).unwrap().0);
+    renderer.objects.insert(1, Object::new(other, shader));
+    assert_eq!(
+        renderer.draw(&view, &projection, |_| {}),
+        DrawStats {
+            groups: 2,
+            draws: 3
+        }
+    );
+    renderer.objects[0].visible = false;
+    assert_eq!(
+        renderer.draw(&view, &projection, |_| {}),
+        DrawStats {
+            groups: 2,
+            draws: 2
+        }
+    );
+    drop(renderer);
+    assert_eq!(run.gl_errors(), 0);
+}
