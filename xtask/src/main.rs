@@ -15,12 +15,12 @@ use std::process::{Command, ExitCode};
 
 use anyhow::{bail, Context, Result};
 
-const USAGE: &str = "usage: cargo xtask <dist | gen-resources | bless | doctor | bench>";
+const USAGE: &str = "usage: cargo xtask <dist [BIN...] | gen-resources | bless | doctor | bench>";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
-        Some("dist") => dist(),
+        Some("dist") => dist(&args[1..]),
         Some("gen-resources") => gen_resources::run(&root()),
         Some("bless") => bless(),
         Some("doctor") => doctor::run(&root()),
@@ -97,20 +97,42 @@ fn copy_dir(from: &Path, to: &Path) -> Result<()> {
     Ok(())
 }
 
-fn dist() -> Result<()> {
+/// Where cargo puts build outputs (`CARGO_TARGET_DIR` or `target/`).
+fn target_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from)
+}
+
+/// Builds the release binaries (all, or those named) and lays each out in `dist/<bin>/`.
+fn dist(only: &[String]) -> Result<()> {
     let root = root();
+    let all = binaries(&root)?;
+    let bins: Vec<String> = if only.is_empty() {
+        all.clone()
+    } else {
+        only.to_vec()
+    };
+    if let Some(unknown) = bins.iter().find(|b| !all.contains(b)) {
+        bail!(
+            "`{unknown}` is not a binary of this workspace (known: {})",
+            all.join(", ")
+        );
+    }
     let mut build = cargo();
-    build.args(["build", "--release", "--workspace", "--bins"]);
+    build.args(["build", "--release"]);
+    for bin in &bins {
+        build.args(["-p", bin]);
+    }
     run(build)?;
     let dist = root.join("dist");
-    for bin in binaries(&root)? {
+    let release = target_dir(&root).join("release");
+    for bin in &bins {
         let exe = format!("{bin}{}", std::env::consts::EXE_SUFFIX);
-        let out = dist.join(&bin);
+        let out = dist.join(bin);
         if out.exists() {
             std::fs::remove_dir_all(&out).with_context(|| format!("clearing {}", out.display()))?;
         }
         std::fs::create_dir_all(&out)?;
-        std::fs::copy(root.join("target/release").join(&exe), out.join(&exe))
+        std::fs::copy(release.join(&exe), out.join(&exe))
             .with_context(|| format!("copying {exe}"))?;
         copy_dir(&root.join("shaders"), &out.join("shaders"))?;
         copy_dir(&root.join("resources"), &out.join("resources"))?;

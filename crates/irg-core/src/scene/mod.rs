@@ -13,14 +13,14 @@ mod shadow_map;
 mod transform;
 
 pub use camera::{Camera, FpsControls};
-#[allow(unused_imports)]
 pub use curve::*;
-#[allow(unused_imports)]
-pub use lighting::*;
-#[allow(unused_imports)]
-pub use shadow_map::*;
+pub use lighting::{
+    phong, phong_terms, reflect, Components, LightArrayUniforms, LightingOptions, PhongTerms,
+    ToneMap, TOON_BANDS, TOON_NORMAL_MIX,
+};
 pub use lines::Lines;
 pub use material::{Light, LightUniforms, Material};
 pub use mesh::{interleave, merge_meshes, Mesh, MeshError, FLOATS_PER_VERTEX};
 pub use renderer::{DrawStats, MeshId, Object, Renderer};
+pub use shadow_map::*;
 pub use transform::Transform;
