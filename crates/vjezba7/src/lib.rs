@@ -8,7 +8,7 @@
 //! points; the curve built in a geometry shader; the interpolating curve through all points.
 
 use anyhow::Context as _;
-use irg_core::app::{Control, Ctx, Exercise, Input, Key};
+use irg_core::app::{concat_controls, Control, Ctx, Exercise, Input, Key};
 use irg_core::gl::Shader;
 use irg_core::glam::{Mat4, Quat, Vec3};
 use irg_core::glow::{self, HasContext};
@@ -111,20 +111,6 @@ const OWN_CONTROLS: &[Control] = &[
 
 const CONTROL_COUNT: usize = FpsControls::HELP.len() + OWN_CONTROLS.len();
 const CONTROLS: [Control; CONTROL_COUNT] = concat_controls(FpsControls::HELP, OWN_CONTROLS);
-
-/// `a` then `b` in one array, so the camera's help lines need not be copied into `CONTROLS`.
-const fn concat_controls<const N: usize>(a: &[Control], b: &[Control]) -> [Control; N] {
-    let mut out = [Control {
-        keys: "",
-        action: "",
-    }; N];
-    let mut i = 0;
-    while i < N {
-        out[i] = if i < a.len() { a[i] } else { b[i - a.len()] };
-        i += 1;
-    }
-    out
-}
 
 /// The exercise: the camera, the control points and their curves, the flight.
 pub struct Vjezba7 {

@@ -30,6 +30,23 @@ pub struct Control {
     pub action: &'static str,
 }
 
+/// `a` then `b` in one array, at compile time, so an exercise's `CONTROLS` can start with shared
+/// lines (for example [`crate::scene::FpsControls::HELP`]) without copying them:
+/// `const CONTROLS: [Control; 5 + 2] = concat_controls(FpsControls::HELP, OWN);`
+pub const fn concat_controls<const N: usize>(a: &[Control], b: &[Control]) -> [Control; N] {
+    assert!(a.len() + b.len() == N, "N must be the sum of both lengths");
+    let mut out = [Control {
+        keys: "",
+        action: "",
+    }; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = if i < a.len() { a[i] } else { b[i - a.len()] };
+        i += 1;
+    }
+    out
+}
+
 /// Controls every windowed run has, listed after the exercise's own.
 pub const COMMON_CONTROLS: &[Control] = &[
     Control {
