@@ -1,0 +1,225 @@
+//! vjezba8c headless: the per-fragment Phong model equals the CPU reference, the keys do what
+//! CONTROLS says, the z-buffer lesson, golden images, and the frame-time benchmark (ignored).
+
+use irg_core::app::{Ctx, Exercise, HeadlessRun};
+use irg_core::glow::{self, HasContext};
+use irg_core::scene::{Components, ToneMap};
+use irg_core::testing::{self, assert_golden, Tolerance};
+use vjezba8c::checks::{self, option_variants};
+use vjezba8c::{PhongShading, Vjezba8c};
+
+#[test]
+fn glsl_equals_the_cpu_model_for_every_option() {
+    for (name, options, several) in option_variants() {
+        let compared = checks::assert_quad_matches_cpu::<PhongShading>(|demo| {
+            demo.options = options;
+            demo.several_lights = several;
+        });
+        eprintln!("{name}: {compared} pixels compared");
+    }
+}
+
+#[test]
+fn back_lit_surface_gets_only_ambient_light() {
+    checks::assert_back_lit_is_ambient_only::<PhongShading>();
+}
+
+#[test]
+fn phong_shading_varies_inside_triangles() {
+    let Some(n) = checks::distinct_colours_on_sphere::<PhongShading>() else {
+        return;
+    };
+    assert!(n > 40, "only {n} colours in a 24x24 block of the sphere");
+}
+
+#[test]
+fn z_buffer_off_shows_the_chapters_errors() {
+    let Some((culled, unculled)) = checks::assert_z_buffer_lesson::<PhongShading>() else {
+        return;
+    };
+    eprintln!(
+        "z off: {:.1} % of pixels wrong with culling, {:.1} % without",
+        culled * 100.0,
+        unculled * 100.0
+    );
+}
+
+#[test]
+fn keys_switch_what_controls_says() {
+    let Some(mut run) = testing::run::<Vjezba8c>(Some(checks::SIZE), "") else {
+        return;
+    };
+    let before = run.exercise().status();
+    assert!(run.exercise().z_buffer && run.exercise().culling && !run.exercise().random_colors);
+    run.script("key z; key b; key r; key 2; key t; key plus; key plus; key l; key x; key m");
+    let d = run.exercise();
+    assert!(
+        !d.z_buffer
+            && !d.culling
+            && d.random_colors
+            && d.options.toon
+            && d.several_lights
+            && d.show_cube
+    );
+    assert_eq!(d.options.components, Components::Diffuse);
+    assert!((d.options.roughness - 0.2).abs() < 1e-6);
+    assert_eq!(d.options.tone_map, ToneMap::Scale);
+    assert_eq!(d.lights().len(), 3);
+    assert_ne!(d.status(), before);
+    run.script("key 1; key minus; key minus; key minus; key m");
+    assert_eq!(run.exercise().options.components, Components::Ambient);
+    assert_eq!(run.exercise().options.roughness, 0.0);
+    assert!(!run.exercise().show_cube);
+    // Held arrows move the light at LIGHT_SPEED (headless: 1/60 s per frame).
+    run.script("key l; key 0");
+    let start = run.exercise().light.transform.position;
+    run.script("down right; frames 30; up right; down shift; down up; frames 30; up up; up shift");
+    let moved = run.exercise().light.transform.position - start;
+    let expect = vjezba8c::LIGHT_SPEED * 30.0 / 60.0;
+    assert!(
+        (moved.x - expect).abs() < 0.1 && (moved.z + expect).abs() < 0.1 && moved.y.abs() < 1e-4,
+        "{moved}"
+    );
+    assert_eq!(run.gl_errors(), 0);
+}
+
+#[test]
+fn key_n_recomputes_normals_and_changes_the_picture() {
+    let Some(mut run) = testing::run::<Vjezba8c>(Some(checks::SIZE), "") else {
+        return;
+    };
+    assert!(
+        !run.exercise().recomputed_normals(),
+        "the head has normals in its file"
+    );
+    let uploads = run.exercise().shown_mesh().uploads();
+    let file = run.image.clone();
+    run.script("frames 3");
+    assert_eq!(
+        run.exercise().shown_mesh().uploads(),
+        uploads,
+        "nothing is re-sent per frame"
+    );
+    run.script("key n");
+    assert!(run.exercise().recomputed_normals());
+    assert_eq!(run.exercise().shown_mesh().uploads(), uploads + 1);
+    let changed = file
+        .pixels()
+        .zip(run.image.pixels())
+        .filter(|(a, b)| !testing::near(a.0, b.0, 2))
+        .count();
+    assert!(
+        changed > 0,
+        "formula 8.1 normals differ from the file's at the head's sharp edges"
+    );
+    run.script("key n");
+    assert!(!run.exercise().recomputed_normals());
+}
+
+#[test]
+fn golden_phong_shading() {
+    let Some(run) = testing::run::<Vjezba8c>(Some((600, 400)), "") else {
+        return;
+    };
+    assert_golden("vjezba8c", &run.image, Tolerance::default());
+    assert_eq!(run.gl_errors(), 0);
+}
+
+#[test]
+fn golden_extras_three_lights_toon_and_rough() {
+    let Some(run) = testing::run::<Vjezba8c>(Some((600, 400)), "key l; key x; frames 1") else {
+        return;
+    };
+    assert_golden("vjezba8c-lights", &run.image, Tolerance::default());
+    drop(run);
+    let Some(run) =
+        testing::run::<Vjezba8c>(Some((600, 400)), "key t; key plus; key plus; key plus")
+    else {
+        return;
+    };
+    assert_golden("vjezba8c-toon", &run.image, Tolerance::default());
+}
+
+#[test]
+fn the_three_copies_of_the_glsl_phong_model_are_identical() {
+    let assets = irg_core::assets::Assets::locate().expect("assets");
+    let body = |f: &str| {
+        let text = std::fs::read_to_string(assets.shader(f).expect("shader")).expect("readable");
+        text.split_once('\n')
+            .map(|(_, rest)| rest.to_string())
+            .unwrap_or_default()
+    };
+    let c = body("vjezba8c/lighting.frag");
+    assert_eq!(
+        body("vjezba8b/lighting.vert"),
+        c,
+        "vjezba8b/lighting.vert drifted from vjezba8c/lighting.frag"
+    );
+    assert_eq!(
+        body("vjezba8a/lighting.geom"),
+        c,
+        "vjezba8a/lighting.geom drifted from vjezba8c/lighting.frag"
+    );
+}
+
+/// Clear + readback only: the baseline of the frame-time benchmark.
+struct EmptyFrame;
+
+impl Exercise for EmptyFrame {
+    const TITLE: &'static str = "empty frame";
+    fn new(_ctx: &mut Ctx) -> anyhow::Result<Self> {
+        Ok(EmptyFrame)
+    }
+    fn render(&mut self, ctx: &mut Ctx) {
+        // SAFETY: a clear on the current context.
+        unsafe {
+            ctx.gl().clear_color(0.05, 0.05, 0.08, 1.0);
+            ctx.gl()
+                .clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
+        }
+    }
+}
+
+fn frame_time<E: Exercise>(frames: u32) -> Option<f64> {
+    let mut run = match HeadlessRun::<E>::new(Some((1280, 720)), None) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("skipped: {e}");
+            return None;
+        }
+    };
+    for _ in 0..5 {
+        run.frame();
+        let _ = run.screenshot();
+    }
+    let start = std::time::Instant::now();
+    for _ in 0..frames {
+        run.frame();
+        // The readback waits for the frame to finish, so the time covers the GPU's work too.
+        let _ = run.screenshot();
+    }
+    Some(start.elapsed().as_secs_f64() / frames as f64)
+}
+
+/// `cargo test -p vjezba8c --test headless -- --ignored --nocapture frame_time`
+#[test]
+#[ignore = "benchmark: run on purpose, prints timings"]
+fn frame_time_of_the_head_against_an_empty_frame() {
+    let frames = std::env::var("FRAMES")
+        .ok()
+        .and_then(|f| f.parse().ok())
+        .unwrap_or(60);
+    let Some(empty) = frame_time::<EmptyFrame>(frames) else {
+        return;
+    };
+    let Some(head) = frame_time::<Vjezba8c>(frames) else {
+        return;
+    };
+    let renderer = irg_core::app::describe_headless()
+        .map(|i| format!("{i:?}"))
+        .unwrap_or_default();
+    println!("vjezba8c 1280x720, {frames} frames, {renderer}");
+    println!("empty frame (clear + readback): {:.3} ms", empty * 1e3);
+    println!("head, Phong per fragment:       {:.3} ms", head * 1e3);
+    println!("ratio head / empty:             {:.2}", head / empty);
+}

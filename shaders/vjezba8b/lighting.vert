@@ -1,0 +1,104 @@
+#version 330 core
+// The Phong model of lab 8 with the exercise's switches. GLSL 330 has no #include, so this file is
+// linked as its own shader object into the stage that lights: vjezba8a/lighting.geom,
+// vjezba8b/lighting.vert and vjezba8c/lighting.frag are the same text below the #version line (a
+// test keeps them identical), and irg_core::scene::LightingOptions::shade is the CPU reference.
+struct Light {
+    vec3 position;
+    vec3 ambient;
+    vec3 diffuse;
+    vec3 specular;
+};
+struct Material {
+    vec3 ambient;
+    vec3 diffuse;
+    vec3 specular;
+    float shininess;
+};
+const int MAX_LIGHTS = 3;
+uniform Light u_lights[MAX_LIGHTS];
+uniform int u_light_count;
+uniform Material u_material;
+uniform vec3 u_eye;
+// 1 or 0 for the ambient, diffuse and specular terms (figure 8.4).
+uniform vec3 u_components;
+uniform bool u_toon;
+uniform float u_roughness;
+// 0 clamp, 1 scale by the largest channel, 2 Reinhard.
+uniform int u_tone_map;
+
+const float TOON_BANDS = 4.0;
+const float TOON_NORMAL_MIX = 0.25;
+
+vec3 safe_normalize(vec3 v)
+{
+    float len = length(v);
+    return len > 0.0 ? v / len : vec3(0.0);
+}
+
+// Oren-Nayar's factor on Lambert's n.l for roughness sigma (radians); 1 for sigma = 0.
+float oren_nayar(float sigma, vec3 n, vec3 l, vec3 v)
+{
+    float s2 = sigma * sigma;
+    float a = 1.0 - 0.5 * s2 / (s2 + 0.33);
+    float b = 0.45 * s2 / (s2 + 0.09);
+    float nl = clamp(dot(n, l), -1.0, 1.0);
+    float nv = clamp(dot(n, v), -1.0, 1.0);
+    float cos_phi = max(dot(safe_normalize(l - n * nl), safe_normalize(v - n * nv)), 0.0);
+    float ti = acos(nl);
+    float tr = acos(max(nv, 0.0));
+    return a + b * cos_phi * sin(max(ti, tr)) * tan(min(ti, tr));
+}
+
+// The colour at a point in world space with its (not necessarily unit) normal.
+vec3 shade(vec3 point, vec3 normal)
+{
+    vec3 n = safe_normalize(normal);
+    vec3 v = safe_normalize(u_eye - point);
+    float rough = clamp(u_roughness, 0.0, 1.0);
+    float shininess = u_material.shininess;
+    if (rough > 0.0)
+        shininess = max(shininess * (1.0 - rough) * (1.0 - rough), min(shininess, 1.0));
+    vec3 sum = vec3(0.0);
+    for (int i = 0; i < MAX_LIGHTS && i < u_light_count; ++i) {
+        vec3 l = safe_normalize(u_lights[i].position - point);
+        // Ambient: Ia * ka, always.
+        vec3 ambient = u_lights[i].ambient * u_material.ambient;
+        vec3 diffuse = vec3(0.0);
+        vec3 specular = vec3(0.0);
+        float nl = dot(n, l);
+        // A light behind the surface gives neither diffuse nor specular light.
+        if (nl > 0.0) {
+            // r = 2 (n.l) n - l points away from the surface; more than 90 deg from v: no highlight.
+            float rv = max(dot(2.0 * nl * n - l, v), 0.0);
+            float d = nl;
+            float s = rv > 0.0 ? pow(rv, shininess) : 0.0;
+            if (rough > 0.0)
+                d *= oren_nayar(rough, n, l, v);
+            if (u_toon) {
+                d *= (ceil(nl * TOON_BANDS) / TOON_BANDS) / nl;
+                s = s > 0.5 ? 1.0 : 0.0;
+            }
+            diffuse = u_lights[i].diffuse * u_material.diffuse * d;
+            specular = u_lights[i].specular * u_material.specular * s;
+        }
+        sum += ambient * u_components.x + diffuse * u_components.y + specular * u_components.z;
+    }
+    vec3 c;
+    if (u_tone_map == 1)
+        c = sum / max(max(max(sum.r, sum.g), sum.b), 1.0);
+    else if (u_tone_map == 2)
+        c = sum / (vec3(1.0) + sum);
+    else
+        c = clamp(sum, 0.0, 1.0);
+    if (u_toon)
+        c = mix(c, n * 0.5 + 0.5, TOON_NORMAL_MIX);
+    return c;
+}
+
+// A colour per triangle for figure 8.1: Knuth's multiplicative hash of the primitive's number.
+vec3 face_color(int id)
+{
+    uint h = uint(id + 1) * 2654435761u;
+    return vec3(float((h >> 8) & 255u), float((h >> 16) & 255u), float((h >> 24) & 255u)) / 255.0;
+}
