@@ -1,0 +1,240 @@
+//! The CPU side of the picture tests of labs 5 and 6: project a mesh's edges with the same
+//! matrices the GPU used and ask whether the read-back wires lie on them.
+
+use std::collections::BTreeSet;
+
+use irg_core::glam::{Mat4, Vec2, Vec3};
+
+use crate::scene::Lab5Scene;
+
+/// The edges `(i, j)` with `i < j` of triangles given as index triples, each once.
+pub fn unique_edges(triangles: impl IntoIterator<Item = [u32; 3]>) -> Vec<(u32, u32)> {
+    let mut set = BTreeSet::new();
+    for [a, b, c] in triangles {
+        for (i, j) in [(a, b), (b, c), (c, a)] {
+            set.insert((i.min(j), i.max(j)));
+        }
+    }
+    set.into_iter().collect()
+}
+
+/// The triangles of an index list as triples.
+pub fn triangles(indices: &[u32]) -> impl Iterator<Item = [u32; 3]> + '_ {
+    indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]])
+}
+
+/// Where a point lands in the image (pixel centres at integer + 0.5 from the top-left corner,
+/// as `glViewport` over the whole drawable places them); `None` behind the eye.
+pub fn to_image(mvp: Mat4, p: Vec3, size: (u32, u32)) -> Option<Vec2> {
+    let clip = mvp * p.extend(1.0);
+    if clip.w <= 1e-6 {
+        return None;
+    }
+    let ndc = clip.truncate() / clip.w;
+    Some(Vec2::new(
+        (ndc.x + 1.0) * 0.5 * size.0 as f32,
+        (1.0 - ndc.y) * 0.5 * size.1 as f32,
+    ))
+}
+
+/// The edges projected into the image; edges with an end behind the eye are left out.
+pub fn project_edges(
+    positions: &[Vec3],
+    edges: &[(u32, u32)],
+    mvp: Mat4,
+    size: (u32, u32),
+) -> Vec<[Vec2; 2]> {
+    edges
+        .iter()
+        .filter_map(|&(i, j)| {
+            Some([
+                to_image(mvp, positions[i as usize], size)?,
+                to_image(mvp, positions[j as usize], size)?,
+            ])
+        })
+        .collect()
+}
+
+/// Distance from `p` to the segment `[a, b]`.
+pub fn segment_distance(p: Vec2, [a, b]: [Vec2; 2]) -> f32 {
+    let ab = b - a;
+    let t = if ab.length_squared() > 0.0 {
+        ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.distance(a + t * ab)
+}
+
+/// Distance from `p` to the nearest of `segments` (infinite when there are none).
+pub fn distance_to_segments(p: Vec2, segments: &[[Vec2; 2]]) -> f32 {
+    segments
+        .iter()
+        .map(|s| segment_distance(p, *s))
+        .fold(f32::INFINITY, f32::min)
+}
+
+/// A read-back RGBA picture, rows from the top (`Picture::new(img.width(), img.height(),
+/// img.as_raw())` of an `image::RgbaImage`), so this module needs no image crate.
+#[derive(Debug, Clone, Copy)]
+pub struct Picture<'a> {
+    width: u32,
+    height: u32,
+    rgba: &'a [u8],
+}
+
+impl<'a> Picture<'a> {
+    /// Wraps `width * height * 4` bytes.
+    ///
+    /// # Panics
+    /// When the buffer has another length (a test bug).
+    pub fn new(width: u32, height: u32, rgba: &'a [u8]) -> Self {
+        assert_eq!(rgba.len(), (width * height * 4) as usize, "picture size");
+        Picture {
+            width,
+            height,
+            rgba,
+        }
+    }
+
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The colour at (x, y), origin top-left.
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        let i = ((y * self.width + x) * 4) as usize;
+        [
+            self.rgba[i],
+            self.rgba[i + 1],
+            self.rgba[i + 2],
+            self.rgba[i + 3],
+        ]
+    }
+}
+
+/// Whether the pixel differs from the background by more than a little in some channel.
+pub fn is_wire(image: &Picture, x: u32, y: u32, background: [u8; 4]) -> bool {
+    let p = image.pixel(x, y);
+    p[..3]
+        .iter()
+        .zip(&background[..3])
+        .any(|(a, b)| a.abs_diff(*b) > 24)
+}
+
+/// Centres of every wire pixel of the image.
+pub fn wire_pixels(image: &Picture, background: [u8; 4]) -> Vec<Vec2> {
+    let mut out = Vec::new();
+    for y in 0..image.height() {
+        for x in 0..image.width() {
+            if is_wire(image, x, y, background) {
+                out.push(Vec2::new(x as f32 + 0.5, y as f32 + 0.5));
+            }
+        }
+    }
+    out
+}
+
+/// Whether a wire pixel lies within `radius` pixels (Chebyshev) of `p`.
+pub fn wire_near(image: &Picture, p: Vec2, radius: i32, background: [u8; 4]) -> bool {
+    let (cx, cy) = (p.x.floor() as i32, p.y.floor() as i32);
+    (-radius..=radius).any(|dy| {
+        (-radius..=radius).any(|dx| {
+            let (x, y) = (cx + dx, cy + dy);
+            x >= 0
+                && y >= 0
+                && (x as u32) < image.width()
+                && (y as u32) < image.height()
+                && is_wire(image, x as u32, y as u32, background)
+        })
+    })
+}
+
+/// The fraction of sample points along the inner 80 % of a segment (inside the image) that have a
+/// wire pixel within one pixel: 1.0 for a drawn edge, near 0 for one that is missing.
+pub fn coverage(image: &Picture, segment: [Vec2; 2], background: [u8; 4]) -> f32 {
+    let [a, b] = segment;
+    let inside = |p: Vec2| {
+        p.x >= 1.0
+            && p.y >= 1.0
+            && p.x < image.width() as f32 - 1.0
+            && p.y < image.height() as f32 - 1.0
+    };
+    let samples: Vec<Vec2> = (0..=32)
+        .map(|k| a.lerp(b, 0.1 + 0.8 * k as f32 / 32.0))
+        .filter(|p| inside(*p))
+        .collect();
+    if samples.is_empty() {
+        return 1.0;
+    }
+    samples
+        .iter()
+        .filter(|p| wire_near(image, **p, 1, background))
+        .count() as f32
+        / samples.len() as f32
+}
+
+/// The projected triangle edges of every visible object of `scene`, drawn with `view` and
+/// `projection` into a drawable of `size`.
+pub fn scene_segments(
+    scene: &Lab5Scene,
+    view: Mat4,
+    projection: Mat4,
+    size: (u32, u32),
+) -> Vec<[Vec2; 2]> {
+    let mesh = scene.mesh();
+    let edges = unique_edges(triangles(mesh.indices()));
+    (0..scene.renderer.objects.len())
+        .filter(|&i| scene.renderer.objects[i].visible)
+        .flat_map(|i| {
+            project_edges(
+                mesh.positions(),
+                &edges,
+                projection * view * scene.model_matrix(i),
+                size,
+            )
+        })
+        .collect()
+}
+
+/// Checks a wireframe picture against the projected `segments`: every wire pixel lies within
+/// `tolerance` pixels of a segment (nothing is drawn where no edge projects) and every segment is
+/// drawn along at least 90 % of its inner part. `Err` names the first offence.
+pub fn compare_wires(
+    image: &Picture,
+    segments: &[[Vec2; 2]],
+    background: [u8; 4],
+    tolerance: f32,
+) -> Result<(), String> {
+    let wires = wire_pixels(image, background);
+    if wires.is_empty() {
+        return Err("nothing is drawn".into());
+    }
+    if let Some(p) = wires
+        .iter()
+        .find(|p| distance_to_segments(**p, segments) > tolerance)
+    {
+        return Err(format!(
+            "wire pixel at {p} is {:.1} px from every projected edge",
+            distance_to_segments(*p, segments)
+        ));
+    }
+    for s in segments {
+        let c = coverage(image, *s, background);
+        if c < 0.9 {
+            return Err(format!(
+                "edge {} -> {} is drawn along only {:.0} % of it",
+                s[0],
+                s[1],
+                c * 100.0
+            ));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,373 @@
+//! The scene of lab 5, shared by vjezba5a, vjezba5b and vjezba6: a normalised model placed several
+//! times, a camera steered by the controls of chapter 5.2.3, the keys for the extras (axes,
+//! selecting what is steered, the robot head), and the three matrices built either by glam or by
+//! irg-core's own functions.
+
+use std::path::Path;
+
+use anyhow::Context as _;
+use irg_core::app::{Control, Ctx, Input, Key};
+use irg_core::gl::Shader;
+use irg_core::glam::{Mat4, Vec3};
+use irg_core::glow;
+use irg_core::math;
+use irg_core::scene::{
+    Camera, FpsControls, Lines, Material, Mesh, MeshId, Object, Renderer, Transform,
+};
+
+/// The robot head, which a key swaps in for the loaded model.
+pub const HEAD: &str = "glava/glava.obj";
+
+/// Who builds the matrices: lab 5a lets glam do it, lab 5b uses the course's own functions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MatrixSource {
+    /// `Mat4::look_at_rh`, `Mat4::perspective_rh_gl`, `Mat4::from_scale_rotation_translation`.
+    Glam,
+    /// `math::look_at`, `math::frustum`, `translate3d * rotate3d * scale3d` (lab 5.2.2).
+    Own,
+}
+
+/// One placed copy of the model: where it is and the colour of its wires.
+#[derive(Debug, Clone)]
+pub struct Instance {
+    /// The shader it is drawn with.
+    pub shader: Shader,
+    /// Its model transform.
+    pub transform: Transform,
+    /// Wire colour (the material's diffuse colour, which the wire shaders read).
+    pub color: Vec3,
+}
+
+/// The keys [`Lab5Scene::input`] handles, after the steering of [`FpsControls::HELP`].
+pub const SCENE_KEYS: &[Control] = &[
+    Control {
+        keys: "0 / 1 / 2",
+        action: "steer the camera / object 1 / object 2 with the same controls",
+    },
+    Control {
+        keys: "R",
+        action: "reset the camera to the check of figure 5.2c (eye (3,4,1), centre 0, up y)",
+    },
+    Control {
+        keys: "H",
+        action: "switch between the loaded model and the robot head",
+    },
+    Control {
+        keys: "X",
+        action: "global coordinate axes on/off (x red, y green, z blue)",
+    },
+    Control {
+        keys: "L",
+        action: "local axes of every object on/off",
+    },
+];
+
+/// Joins control lists at compile time, so every exercise lists the shared keys without copying
+/// them: `const C: [Control; N] = join(&[FpsControls::HELP, SCENE_KEYS, OWN])`.
+pub const fn join<const N: usize>(parts: &[&[Control]]) -> [Control; N] {
+    let mut out = [Control {
+        keys: "",
+        action: "",
+    }; N];
+    let (mut i, mut k) = (0, 0);
+    while i < parts.len() {
+        let mut j = 0;
+        while j < parts[i].len() {
+            out[k] = parts[i][j];
+            k += 1;
+            j += 1;
+        }
+        i += 1;
+    }
+    assert!(k == N, "join: N must be the total number of controls");
+    out
+}
+
+/// What is steered: the camera or one of the objects (the extra task "any object can be
+/// registered for the user's commands").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Selection {
+    /// The camera (key 0).
+    Camera,
+    /// Object `i` of [`Renderer::objects`] (keys 1, 2, ... select objects 0, 1, ...).
+    Object(usize),
+}
+
+/// The scene of lab 5 and everything the three programs share.
+pub struct Lab5Scene {
+    /// The meshes and the placed objects.
+    pub renderer: Renderer,
+    /// The camera; `Camera::default()` is the check of figure 5.2c.
+    pub camera: Camera,
+    /// Steering of chapter 5.2.3 (per second and per pixel, so frame-rate independent).
+    pub controls: FpsControls,
+    /// What the controls move.
+    pub selected: Selection,
+    /// Who builds the matrices.
+    pub matrices: MatrixSource,
+    /// Global axes drawn.
+    pub show_axes: bool,
+    /// Local axes of each object drawn.
+    pub show_local_axes: bool,
+    model: MeshId,
+    head: Option<MeshId>,
+    showing_head: bool,
+    lines_shader: Shader,
+    axes: Lines,
+    local_axes: Lines,
+}
+
+impl Lab5Scene {
+    /// Loads and normalises the command-line model (else `resources/<default_model>`) and places
+    /// one object per instance.
+    pub fn new(
+        ctx: &mut Ctx,
+        matrices: MatrixSource,
+        default_model: &str,
+        instances: Vec<Instance>,
+    ) -> anyhow::Result<Self> {
+        let path = ctx.model_path(default_model)?;
+        let mut renderer = Renderer::new();
+        let model = renderer.add_mesh(load_normalised(ctx, &path)?);
+        for i in instances {
+            let material = Material {
+                diffuse: i.color,
+                ..Material::default()
+            };
+            renderer.add(Object {
+                mesh: model,
+                shader: i.shader,
+                transform: i.transform,
+                material,
+                visible: true,
+            });
+        }
+        let lines_shader = ctx.load_shader(&["common/lines.vert", "common/lines.frag"])?;
+        let axes = Lines::axes(ctx.gl_rc(), 2.5).map_err(anyhow::Error::msg)?;
+        let local_axes = Lines::axes(ctx.gl_rc(), 1.5).map_err(anyhow::Error::msg)?;
+        Ok(Lab5Scene {
+            renderer,
+            camera: Camera::default(),
+            controls: FpsControls::default(),
+            selected: Selection::Camera,
+            matrices,
+            show_axes: false,
+            show_local_axes: false,
+            model,
+            head: None,
+            showing_head: false,
+            lines_shader,
+            axes,
+            local_axes,
+        })
+    }
+
+    /// Whether the robot head is shown instead of the loaded model.
+    pub fn showing_head(&self) -> bool {
+        self.showing_head
+    }
+
+    /// The mesh the objects use now.
+    pub fn mesh(&self) -> &Mesh {
+        self.renderer.mesh(self.current_mesh())
+    }
+
+    fn current_mesh(&self) -> MeshId {
+        match (self.showing_head, self.head) {
+            (true, Some(h)) => h,
+            _ => self.model,
+        }
+    }
+
+    /// Swaps the loaded model for the robot head or back; the head is loaded on first use. A
+    /// missing head is reported and the model stays.
+    pub fn toggle_head(&mut self, ctx: &Ctx) {
+        if self.head.is_none() {
+            let loaded = ctx
+                .assets()
+                .resource(HEAD)
+                .map_err(anyhow::Error::from)
+                .and_then(|p| load_normalised(ctx, &p));
+            match loaded {
+                Ok(mesh) => self.head = Some(self.renderer.add_mesh(mesh)),
+                Err(e) => {
+                    eprintln!("cannot show the robot head: {e:#}");
+                    return;
+                }
+            }
+        }
+        self.showing_head = !self.showing_head;
+        let mesh = self.current_mesh();
+        self.renderer.objects.iter_mut().for_each(|o| o.mesh = mesh);
+    }
+
+    /// Adds another copy of object 0 at `transform` (the performance check uses 1,000).
+    pub fn add_instance(&mut self, transform: Transform) -> usize {
+        let mut object = self.renderer.objects[0].clone();
+        object.transform = transform;
+        self.renderer.add(object)
+    }
+
+    /// The transform the controls act on now.
+    pub fn target_mut(&mut self) -> &mut Transform {
+        match self.selected {
+            Selection::Object(i) if i < self.renderer.objects.len() => {
+                &mut self.renderer.objects[i].transform
+            }
+            _ => &mut self.camera.transform,
+        }
+    }
+
+    /// Handles steering and the keys of [`SCENE_KEYS`]; returns whether the event was used.
+    pub fn input(&mut self, ctx: &mut Ctx, event: &Input) -> bool {
+        let mut controls = self.controls;
+        let used = controls.input(ctx, event, self.target_mut());
+        self.controls = controls;
+        if used {
+            return true;
+        }
+        let Input::KeyPress(key) = event else {
+            return false;
+        };
+        match key {
+            Key::Char('0') => self.selected = Selection::Camera,
+            Key::Char(c @ '1'..='9') => {
+                let i = *c as usize - '1' as usize;
+                if i < self.renderer.objects.len() {
+                    self.selected = Selection::Object(i);
+                }
+            }
+            Key::Char('r') => self.camera = Camera::default(),
+            Key::Char('h') => self.toggle_head(ctx),
+            Key::Char('x') => self.show_axes = !self.show_axes,
+            Key::Char('l') => self.show_local_axes = !self.show_local_axes,
+            _ => return false,
+        }
+        true
+    }
+
+    /// Moves the selected transform with the held keys.
+    pub fn update(&mut self, ctx: &Ctx, dt: f32) {
+        // The windowed runner keeps drawing frames while a movement key is held.
+        let controls = self.controls;
+        controls.update(ctx, dt, self.target_mut());
+    }
+
+    /// The view matrix of the camera, by the chosen builder.
+    pub fn view_matrix(&self) -> Mat4 {
+        let t = &self.camera.transform;
+        // The camera looks along its local -z with its local +y up; both builders get the same
+        // eye, centre and view-up, so the two programs see the same picture.
+        let (eye, centre, up) = (t.position, t.position + t.forward(), t.up());
+        match self.matrices {
+            MatrixSource::Glam => Mat4::look_at_rh(eye, centre, up),
+            MatrixSource::Own => math::look_at(eye, centre, up),
+        }
+    }
+
+    /// The projection for a drawable of `size`: the view volume ±0.5 high at near 1 (figure
+    /// 5.2c), its width following the aspect ratio so a resize never stretches the picture.
+    pub fn projection_matrix(&self, size: (u32, u32)) -> Mat4 {
+        match self.matrices {
+            MatrixSource::Glam => self.camera.perspective_matrix(size.0, size.1),
+            // The bounds are valid for any size (the camera clamps it to >= 1), so an error here
+            // means near/far were set wrongly; drawing nothing then is better than a panic.
+            MatrixSource::Own => self
+                .camera
+                .frustum_matrix(size.0, size.1)
+                .unwrap_or(Mat4::ZERO),
+        }
+    }
+
+    /// The model matrix of object `i`, by the chosen builder: M = T * R * S.
+    pub fn model_matrix(&self, i: usize) -> Mat4 {
+        own_or_glam_model(self.matrices, &self.renderer.objects[i].transform)
+    }
+
+    /// Draws the visible objects with `u_model`, `u_view`, `u_projection` as three uniforms.
+    ///
+    /// With glam the renderer does it (objects of one mesh and shader as one group, panel 4a of
+    /// primjerOpenGL). The renderer builds M with glam, so with our own matrices the same group
+    /// loop is written out here with `translate3d * rotate3d * scale3d` (lab 5.2.2).
+    pub fn draw_objects(
+        &mut self,
+        view: &Mat4,
+        projection: &Mat4,
+        mut per_shader: impl FnMut(&Shader),
+    ) {
+        match self.matrices {
+            MatrixSource::Glam => {
+                self.renderer.draw(view, projection, per_shader);
+            }
+            MatrixSource::Own => {
+                let mut bound: Option<u32> = None;
+                for (i, object) in self
+                    .renderer
+                    .objects
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, o)| o.visible)
+                {
+                    let program = object.shader.program().0.get();
+                    if bound != Some(program) {
+                        bound = Some(program);
+                        object.shader.bind();
+                        object.shader.set_mat4("u_view", view);
+                        object.shader.set_mat4("u_projection", projection);
+                        per_shader(&object.shader);
+                    }
+                    object.shader.set_mat4("u_model", &self.model_matrix(i));
+                    object.material.apply(&object.shader);
+                    self.renderer.mesh(object.mesh).draw();
+                }
+            }
+        }
+    }
+
+    /// Draws the global axes and each object's local axes when they are switched on.
+    pub fn draw_axes(&self, view: &Mat4, projection: &Mat4) {
+        if !self.show_axes && !self.show_local_axes {
+            return;
+        }
+        let s = &self.lines_shader;
+        s.bind();
+        s.set_mat4("u_view", view);
+        s.set_mat4("u_projection", projection);
+        if self.show_axes {
+            s.set_mat4("u_model", &Mat4::IDENTITY);
+            self.axes.draw(glow::LINES);
+        }
+        if self.show_local_axes {
+            for (i, _) in self
+                .renderer
+                .objects
+                .iter()
+                .enumerate()
+                .filter(|(_, o)| o.visible)
+            {
+                s.set_mat4("u_model", &self.model_matrix(i));
+                self.local_axes.draw(glow::LINES);
+            }
+        }
+    }
+}
+
+/// M = T * R * S of a transform, by glam or by the own functions of lab 5.2.2.
+pub fn own_or_glam_model(matrices: MatrixSource, t: &Transform) -> Mat4 {
+    match matrices {
+        MatrixSource::Glam => t.model_matrix(),
+        MatrixSource::Own => {
+            let (axis, angle) = t.orientation.to_axis_angle();
+            math::translate3d(t.position) * math::rotate3d(axis, angle) * math::scale3d(t.scale)
+        }
+    }
+}
+
+/// Lab 4's step: load the model and normalise it into [-1, 1]^3.
+pub fn load_normalised(ctx: &Ctx, path: &Path) -> anyhow::Result<Mesh> {
+    let (mut mesh, _) = Mesh::load(ctx.gl_rc(), path)
+        .with_context(|| format!("cannot load the model {}", path.display()))?;
+    mesh.normalize()
+        .with_context(|| format!("cannot normalise {}", path.display()))?;
+    Ok(mesh)
+}

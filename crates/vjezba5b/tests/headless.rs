@@ -1,0 +1,166 @@
+//! vjezba5b: its own matrices against the manual's tables of chapter 5.2.2, the same picture as
+//! vjezba5a, and figure 5.2b on key Z.
+
+use irg_core::glam::{Mat4, Vec3};
+use irg_core::testing::{self, assert_golden, compare, rgb8, Tolerance};
+use vjezba5a::check::{compare_wires, scene_segments, Picture};
+use vjezba5a::{MatrixSource, Vjezba5a, CLEAR, DROP_Z};
+use vjezba5b::Vjezba5b;
+
+/// Lab 5.2.2, first step: where the view matrix takes the normalised cube's corners.
+const VIEW_TABLE: [([f32; 3], [f32; 3]); 8] = [
+    ([-1.0, -1.0, -1.0], [0.632, 0.372, -6.668]),
+    ([-1.0, -1.0, 1.0], [-1.265, -0.124, -6.276]),
+    ([1.0, -1.0, -1.0], [1.265, -1.116, -5.491]),
+    ([1.0, -1.0, 1.0], [-0.632, -1.612, -5.099]),
+    ([1.0, 1.0, -1.0], [1.265, 0.124, -3.922]),
+    ([1.0, 1.0, 1.0], [-0.632, -0.372, -3.530]),
+    ([-1.0, 1.0, -1.0], [0.632, 1.612, -5.099]),
+    ([-1.0, 1.0, 1.0], [-1.265, 1.116, -4.707]),
+];
+
+/// Lab 5.2.2, second step: after `frustum(-0.5, 0.5, -0.5, 0.5, 1, 100)` and the division by w.
+/// The z column is what an infinitely far far plane gives (see the README).
+const PROJECTION_TABLE: [([f32; 3], [f32; 3]); 8] = [
+    ([-1.0, -1.0, -1.0], [0.190, 0.112, 0.700]),
+    ([-1.0, -1.0, 1.0], [-0.403, -0.040, 0.681]),
+    ([1.0, -1.0, -1.0], [0.461, -0.407, 0.636]),
+    ([1.0, -1.0, 1.0], [-0.248, -0.632, 0.608]),
+    ([1.0, 1.0, -1.0], [0.645, 0.063, 0.490]),
+    ([1.0, 1.0, 1.0], [-0.358, -0.211, 0.433]),
+    ([-1.0, 1.0, -1.0], [0.248, 0.632, 0.608]),
+    ([-1.0, 1.0, 1.0], [-0.537, 0.474, 0.575]),
+];
+
+/// Printed to 3 decimals: half a unit in the last place, plus f32 rounding.
+const TABLE_TOL: f32 = 0.0006;
+
+/// The matrices the program draws with (a square drawable gives the manual's ±0.5 in x too) map
+/// the corners of the loaded, normalised kocka.obj as both tables say: x and y of the second table
+/// as printed, z by the standard frustum formula with f = 100.
+#[test]
+fn own_matrices_reproduce_the_manuals_tables() {
+    let Some(run) = testing::run::<Vjezba5b>(Some((240, 240)), "") else {
+        return;
+    };
+    let scene = &run.exercise().scene;
+    assert_eq!(scene.matrices, MatrixSource::Own);
+    let (view, projection) = run.exercise().view_projection((240, 240));
+    assert_eq!(scene.model_matrix(0), Mat4::IDENTITY);
+    let corners = scene.mesh().positions();
+    assert_eq!(corners.len(), 8);
+    let (n, f) = (scene.camera.near, scene.camera.far);
+    for &corner in corners {
+        let (_, v) = VIEW_TABLE
+            .iter()
+            .find(|(c, _)| (Vec3::from_array(*c) - corner).length() < 1e-5)
+            .expect("a cube corner");
+        let eye = view.transform_point3(corner);
+        assert!(
+            (eye - Vec3::from_array(*v)).abs().max_element() <= TABLE_TOL,
+            "view of {corner}: {eye} vs {v:?}"
+        );
+
+        let (_, p) = PROJECTION_TABLE
+            .iter()
+            .find(|(c, _)| Vec3::from_array(*c) == corner)
+            .expect("a cube corner");
+        let ndc = (projection * view).project_point3(corner);
+        assert!(
+            (ndc.x - p[0]).abs() <= TABLE_TOL && (ndc.y - p[1]).abs() <= TABLE_TOL,
+            "{corner}: {ndc} vs {p:?}"
+        );
+        let standard = (f + n) / (f - n) + 2.0 * f * n / ((f - n) * eye.z);
+        assert!(
+            (ndc.z - standard).abs() <= 1e-5,
+            "{corner}: z {} vs {standard}",
+            ndc.z
+        );
+        // The printed column is the limit f -> infinity, 1 + 2n / z_eye, about 0.017 lower.
+        assert!((1.0 + 2.0 * n / eye.z - p[2]).abs() <= TABLE_TOL);
+        assert!(ndc.z - p[2] > 0.01);
+    }
+}
+
+/// Our own builders equal glam's for the camera and both objects (and the renderer's M).
+#[test]
+fn own_matrices_equal_glams() {
+    let Some(mut run) = testing::run::<Vjezba5b>(
+        Some((320, 240)),
+        "key tab; mouse 40 -25; down a; frames 5; up a",
+    ) else {
+        return;
+    };
+    let own_view = run.exercise().scene.view_matrix();
+    let own_projection = run.exercise().scene.projection_matrix((320, 240));
+    let own_models: Vec<Mat4> = (0..2)
+        .map(|i| run.exercise().scene.model_matrix(i))
+        .collect();
+    let scene = &mut run.run.exercise_mut().scene;
+    scene.matrices = MatrixSource::Glam;
+    assert!(own_view.abs_diff_eq(scene.view_matrix(), 1e-5));
+    assert!(own_view.abs_diff_eq(scene.camera.view_matrix(), 1e-5));
+    assert!(own_projection.abs_diff_eq(scene.projection_matrix((320, 240)), 1e-5));
+    for (i, m) in own_models.iter().enumerate() {
+        assert!(m.abs_diff_eq(scene.model_matrix(i), 1e-5), "object {i}");
+        assert!(m.abs_diff_eq(scene.renderer.objects[i].transform.model_matrix(), 1e-5));
+    }
+}
+
+#[test]
+fn same_picture_as_vjezba5a() {
+    let script = "key x; key l; key 2; down w; frames 20; up w";
+    let Some(a) = testing::run::<Vjezba5a>(Some((320, 240)), script) else {
+        return;
+    };
+    let glam = a.image.clone();
+    drop(a);
+    let Some(b) = testing::run::<Vjezba5b>(Some((320, 240)), script) else {
+        return;
+    };
+    compare(
+        &glam,
+        &b.image,
+        Tolerance {
+            channel: 8,
+            budget: 0.002,
+        },
+    )
+    .unwrap();
+    let size = (320, 240);
+    let (view, projection) = b.exercise().view_projection(size);
+    let segments = scene_segments(&b.exercise().scene, view, projection, size);
+    // Axes are drawn too, so only check that every edge is drawn.
+    let picture = Picture::new(size.0, size.1, b.image.as_raw());
+    assert!(compare_wires(&picture, &segments, rgb8(CLEAR), f32::INFINITY).is_ok());
+    assert_eq!(b.gl_errors(), 0);
+}
+
+/// Key Z: figure 5.2b, the view matrix alone with z set to 0, i.e. x and y of the first table
+/// become normalised device coordinates; key Z again goes back to the projection of 5.2c.
+#[test]
+fn key_z_shows_figure_5_2b() {
+    let Some(mut run) = testing::run::<Vjezba5b>(Some((240, 240)), "key z") else {
+        return;
+    };
+    assert!(run.exercise().drop_z);
+    let size = (240, 240);
+    let (view, projection) = run.exercise().view_projection(size);
+    assert_eq!(projection, DROP_Z);
+    let segments = scene_segments(&run.exercise().scene, view, projection, size);
+    let picture = Picture::new(size.0, size.1, run.image.as_raw());
+    compare_wires(&picture, &segments, rgb8(CLEAR), 1.5).unwrap();
+    let dropped = run.image.clone();
+    run.script("key z");
+    assert!(!run.exercise().drop_z);
+    assert!(compare(&dropped, &run.image, Tolerance::default()).is_err());
+    assert_eq!(run.gl_errors(), 0);
+}
+
+#[test]
+fn golden_figure_5_2b() {
+    let Some(run) = testing::run::<Vjezba5b>(Some((900, 600)), "key z") else {
+        return;
+    };
+    assert_golden("vjezba5b-figure-5.2b", &run.image, Tolerance::default());
+}

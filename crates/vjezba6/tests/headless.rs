@@ -1,0 +1,189 @@
+//! vjezba6: the GPU's front faces (body 1 culled in scene space, body 2 in projection space) are
+//! the ones irg-core's `geometry::front_faces` computes on the CPU, seen in the picture: the edges
+//! of front faces are drawn, those only back faces have are not.
+
+use irg_core::geometry::front_faces;
+use irg_core::glam::{Vec2, Vec3};
+use irg_core::scene::Camera;
+use irg_core::testing::{self, assert_golden, compare, rgb8, TestRun, Tolerance};
+use vjezba5a::check::{
+    compare_wires, distance_to_segments, project_edges, triangles, unique_edges, wire_near, Picture,
+};
+use vjezba5a::CLEAR;
+use vjezba6::{Culling, Vjezba6};
+
+const SIZE: (u32, u32) = (320, 240);
+
+/// Eyes around the cube (looking at the body's centre), one of them nearly in the plane of a face.
+fn eyes(centre: Vec3) -> Vec<Vec3> {
+    let mut eyes = vec![
+        Vec3::new(3.0, 4.0, 1.0),
+        Vec3::new(-3.0, 2.0, 4.0),
+        Vec3::new(0.5, -4.0, 2.0),
+        Vec3::new(4.0, 0.3, -3.0),
+        Vec3::new(-2.0, -1.0, -4.0),
+    ];
+    // 2e-3 in front of the face x = +0.7 of the body (it is scaled by 0.7).
+    eyes.push(centre + Vec3::new(0.702, 1.3, 4.0));
+    eyes.into_iter()
+        .map(|e| {
+            if e.distance(centre) < 3.0 {
+                centre + (e - centre).normalize() * 4.0
+            } else {
+                e
+            }
+        })
+        .collect()
+}
+
+/// Front-face edges and edges that only back faces have, projected, by the CPU's classification.
+struct Expected {
+    front: Vec<[Vec2; 2]>,
+    back_only: Vec<[Vec2; 2]>,
+}
+
+fn expected(run: &TestRun<Vjezba6>, body: usize) -> Expected {
+    let scene = &run.exercise().scene;
+    let m = scene.model_matrix(body);
+    let world: Vec<Vec3> = scene
+        .mesh()
+        .positions()
+        .iter()
+        .map(|p| m.transform_point3(*p))
+        .collect();
+    let indices = scene.mesh().indices();
+    let vp = scene.projection_matrix(SIZE) * scene.view_matrix();
+    let eye = scene.camera.transform.position;
+    let faces = front_faces(&world, indices, eye, vp).unwrap();
+    assert_eq!(
+        faces.scene, faces.projected,
+        "algorithms 1 and 3 disagree on the CPU for eye {eye}"
+    );
+    let front_tris = triangles(indices)
+        .zip(&faces.scene)
+        .filter(|(_, f)| **f)
+        .map(|(t, _)| t);
+    let front_edges = unique_edges(front_tris);
+    let back_edges: Vec<(u32, u32)> = unique_edges(triangles(indices))
+        .into_iter()
+        .filter(|e| !front_edges.contains(e))
+        .collect();
+    Expected {
+        front: project_edges(&world, &front_edges, vp, SIZE),
+        back_only: project_edges(&world, &back_edges, vp, SIZE),
+    }
+}
+
+/// Points of back-only edges more than 3 px from every front edge: where a wrongly kept back face
+/// would show.
+fn back_samples(e: &Expected) -> Vec<Vec2> {
+    e.back_only
+        .iter()
+        .flat_map(|[a, b]| (1..20).map(move |k| a.lerp(*b, k as f32 / 20.0)))
+        .filter(|p| distance_to_segments(*p, &e.front) > 3.0)
+        .collect()
+}
+
+fn show_only(run: &mut TestRun<Vjezba6>, body: usize, eye: Vec3) {
+    let scene = &mut run.run.exercise_mut().scene;
+    let centre = scene.renderer.objects[body].transform.position;
+    for (i, o) in scene.renderer.objects.iter_mut().enumerate() {
+        o.visible = i == body;
+    }
+    scene.camera = Camera::looking_at(eye, centre, Vec3::Y);
+    run.script("");
+}
+
+#[test]
+fn gpu_front_faces_equal_the_cpus_for_both_algorithms() {
+    let Some(mut run) = testing::run::<Vjezba6>(Some(SIZE), "") else {
+        return;
+    };
+    for body in 0..2 {
+        let centre = run.exercise().scene.renderer.objects[body]
+            .transform
+            .position;
+        for eye in eyes(centre) {
+            show_only(&mut run, body, eye);
+            let e = expected(&run, body);
+            let picture = Picture::new(SIZE.0, SIZE.1, run.image.as_raw());
+            compare_wires(&picture, &e.front, rgb8(CLEAR), 1.5)
+                .unwrap_or_else(|m| panic!("body {body}, eye {eye}: {m}"));
+            let samples = back_samples(&e);
+            assert!(
+                samples.len() > 10,
+                "body {body}, eye {eye}: no back edge to look at"
+            );
+            assert!(
+                samples
+                    .iter()
+                    .all(|p| !wire_near(&picture, *p, 0, rgb8(CLEAR))),
+                "body {body}, eye {eye}: a back edge is drawn"
+            );
+
+            // With culling off the same samples are drawn: the check above can fail.
+            run.run.exercise_mut().set_culling(Culling::Off);
+            run.script("");
+            let all = Picture::new(SIZE.0, SIZE.1, run.image.as_raw());
+            let shown = samples
+                .iter()
+                .filter(|p| wire_near(&all, **p, 1, rgb8(CLEAR)))
+                .count();
+            assert!(
+                shown as f32 >= 0.9 * samples.len() as f32,
+                "body {body}, eye {eye}: {shown} of {}",
+                samples.len()
+            );
+            run.run.exercise_mut().set_culling(Culling::Shaders);
+        }
+    }
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// OpenGL's own culling (key G) leaves the same edges as the geometry shaders.
+#[test]
+fn opengl_culling_draws_the_same_edges() {
+    let Some(mut run) = testing::run::<Vjezba6>(Some(SIZE), "") else {
+        return;
+    };
+    for eye in [Vec3::new(3.0, 4.0, 1.0), Vec3::new(-3.0, -2.0, 4.0)] {
+        run.run.exercise_mut().scene.camera = Camera::looking_at(eye, Vec3::ZERO, Vec3::Y);
+        run.script("");
+        let ours = run.image.clone();
+        run.script("key g");
+        assert_eq!(run.exercise().culling, Culling::OpenGl);
+        compare(
+            &ours,
+            &run.image,
+            Tolerance {
+                channel: 8,
+                budget: 0.003,
+            },
+        )
+        .unwrap();
+        run.script("key b");
+        assert_eq!(run.exercise().culling, Culling::Off);
+        assert!(
+            compare(&ours, &run.image, Tolerance::default()).is_err(),
+            "all edges must differ"
+        );
+        run.script("key b");
+        assert_eq!(run.exercise().culling, Culling::Shaders);
+    }
+    assert_eq!(run.gl_errors(), 0);
+}
+
+#[test]
+fn golden_images() {
+    for (name, script) in [
+        ("vjezba6", ""),
+        ("vjezba6-head", "key h"),
+        ("vjezba6-all-edges", "key b"),
+    ] {
+        let Some(run) = testing::run::<Vjezba6>(Some((900, 600)), script) else {
+            return;
+        };
+        assert_golden(name, &run.image, Tolerance::default());
+        assert_eq!(run.gl_errors(), 0);
+    }
+}

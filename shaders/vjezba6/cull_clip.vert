@@ -1,0 +1,11 @@
+#version 330 core
+// Algorithm 3 of lab 6 works after projection: the vertex shader does the whole V' = P * V * M * v.
+layout (location = 0) in vec3 a_position;
+uniform mat4 u_model;
+uniform mat4 u_view;
+uniform mat4 u_projection;
+
+void main()
+{
+    gl_Position = u_projection * u_view * u_model * vec4(a_position, 1.0);
+}
