@@ -134,6 +134,11 @@ impl Ctx {
         self.keys_down.contains(&key)
     }
 
+    /// Whether any key is held (the windowed runner keeps drawing while one is).
+    pub fn any_key_down(&self) -> bool {
+        !self.keys_down.is_empty()
+    }
+
     /// Last cursor position in physical window pixels (origin top-left), if it was ever inside.
     pub fn cursor(&self) -> Option<(f64, f64)> {
         self.cursor

@@ -206,11 +206,8 @@ impl<E: Exercise> App<E> {
             || self.frames_left.is_some()
             || !self.script.is_empty()
             || self.wait_frames > 0
-            // Held keys move cameras; they need frames while held.
-            || [Key::Char('w'), Key::Char('a'), Key::Char('s'), Key::Char('d'), Key::Char('q'), Key::Char('e'),
-                Key::Left, Key::Right, Key::Up, Key::Down, Key::Plus, Key::Minus]
-                .iter()
-                .any(|k| live.ctx.is_key_down(*k))
+            // Held keys move cameras and lights; they need frames while held.
+            || live.ctx.any_key_down()
     }
 
     /// Feeds script steps up to the next `frames N`.
@@ -274,7 +271,7 @@ impl<E: Exercise> App<E> {
         if cfg!(debug_assertions) {
             live.ctx.poll_errors();
         }
-        let last = self.frames_left == Some(1) && self.script.is_empty() && self.wait_frames <= 1;
+        let last = self.frames_left == Some(1) && self.script.is_empty() && self.wait_frames == 0;
         if last {
             if let Some(path) = self.options.screenshot.clone() {
                 let image = read_pixels_rgba(live.ctx.gl(), live.ctx.size());
