@@ -1,0 +1,3 @@
+fn main() -> std::process::ExitCode {
+    irg_core::run::<vjezba10::Vjezba10>()
+}

@@ -1,0 +1,275 @@
+//! vjezba10 on an offscreen context: shadows where the CPU says they fall, ambient only outside the
+//! cone, coloured lights that mix, the keys, and a golden image.
+
+use irg_core::glam::{Vec3, Vec4Swizzles};
+use irg_core::testing::{self, assert_golden, near, TestRun, Tolerance};
+use vjezba10::Vjezba10;
+
+const SIZE: (u32, u32) = (320, 180);
+/// Enough for the test's shadows, cheap on llvmpipe.
+const TEST_RESOLUTION: u32 = 512;
+
+/// The image pixel (origin top-left) where the camera sees a world point.
+fn pixel_of(ex: &Vjezba10, p: Vec3, (w, h): (u32, u32)) -> (u32, u32) {
+    let clip = ex.camera.perspective_matrix(w, h) * ex.camera.view_matrix() * p.extend(1.0);
+    let ndc = clip.xyz() / clip.w;
+    assert!(
+        ndc.x.abs() < 1.0 && ndc.y.abs() < 1.0,
+        "{p} is off screen: {ndc}"
+    );
+    let x = (ndc.x * 0.5 + 0.5) * w as f32;
+    let y = (0.5 - ndc.y * 0.5) * h as f32;
+    (x as u32, y as u32)
+}
+
+/// Where a ray from the light through `p` meets the floor (y = 0).
+fn on_floor_behind(light: Vec3, p: Vec3) -> Vec3 {
+    let t = light.y / (light.y - p.y);
+    light + (p - light) * t
+}
+
+fn luminance(c: [u8; 4]) -> u32 {
+    c[..3].iter().map(|&v| v as u32).sum()
+}
+
+fn start(script: &str) -> Option<TestRun<Vjezba10>> {
+    let mut run = testing::run::<Vjezba10>(Some(SIZE), "")?;
+    run.run.exercise_mut().resolution = TEST_RESOLUTION;
+    run.script(script);
+    Some(run)
+}
+
+/// Renders with every light's diffuse and specular at zero: what "ambient only" looks like.
+fn ambient_only(run: &mut TestRun<Vjezba10>) -> image::RgbaImage {
+    let ex = run.run.exercise_mut();
+    let saved = (ex.white, ex.rgb);
+    for s in ex.white.iter_mut().chain(ex.rgb.iter_mut()) {
+        s.diffuse = Vec3::ZERO;
+        s.specular = Vec3::ZERO;
+    }
+    run.script("");
+    let image = run.image.clone();
+    let ex = run.run.exercise_mut();
+    (ex.white, ex.rgb) = saved;
+    run.script("");
+    image
+}
+
+#[test]
+fn the_floor_behind_an_occluder_is_in_shadow_and_open_floor_is_lit() {
+    let Some(mut run) = start("") else { return };
+    let ex = run.exercise();
+    let spot = ex.white[0].view;
+    let column = ex
+        .scene
+        .bodies
+        .iter()
+        .find(|b| b.name == "column")
+        .expect("the scene has a column");
+    let shadow = on_floor_behind(spot.position, column.transform.position);
+    assert!(
+        spot.in_cone(shadow),
+        "the test setup needs the shadow inside the cone: {shadow}"
+    );
+    let (sx, sy) = pixel_of(ex, shadow, SIZE);
+    // Open floor on the light's side of the small cube, inside the cone.
+    let open = Vec3::new(1.5, 0.0, 3.6);
+    assert!(spot.in_cone(open));
+    let (ox, oy) = pixel_of(ex, open, SIZE);
+    let (shadowed, lit) = (run.pixel(sx, sy), run.pixel(ox, oy));
+
+    let ambient = ambient_only(&mut run);
+    run.script("key x");
+    assert!(!run.exercise().shadows);
+    let (unshadowed, lit_without) = (run.pixel(sx, sy), run.pixel(ox, oy));
+
+    // The same surface point is much darker with the shadow test than without it ...
+    assert!(
+        luminance(shadowed) * 2 < luminance(unshadowed),
+        "shadow {shadowed:?} vs the same point lit {unshadowed:?}"
+    );
+    // ... and lit by the ambient term alone (PCF may leave a texel's worth of light at an edge).
+    assert!(
+        near(shadowed, ambient.get_pixel(sx, sy).0, 3),
+        "{shadowed:?} vs ambient {:?}",
+        ambient.get_pixel(sx, sy).0
+    );
+    // Open floor is lit either way, and brighter than its ambient.
+    assert!(near(lit, lit_without, 2), "{lit:?} vs {lit_without:?}");
+    assert!(
+        luminance(lit) > luminance(ambient.get_pixel(ox, oy).0) + 60,
+        "{lit:?}"
+    );
+    assert_eq!(run.gl_errors(), 0);
+}
+
+#[test]
+fn outside_the_cone_is_ambient_only() {
+    let Some(mut run) = start("") else { return };
+    let ex = run.exercise();
+    let outside = Vec3::new(-7.0, 0.0, 4.0);
+    assert!(!ex.white[0].view.in_cone(outside));
+    let inside = ex.white[0].target + Vec3::new(0.5, 0.0, 2.5);
+    assert!(ex.white[0].view.in_cone(inside));
+    let (x, y) = pixel_of(ex, outside, SIZE);
+    let (ix, iy) = pixel_of(ex, inside, SIZE);
+    let (out_lit, in_lit) = (run.pixel(x, y), run.pixel(ix, iy));
+    let ambient = ambient_only(&mut run);
+    assert!(
+        near(out_lit, ambient.get_pixel(x, y).0, 1),
+        "{out_lit:?} vs {:?}",
+        ambient.get_pixel(x, y).0
+    );
+    assert!(luminance(out_lit) > 0, "ambient must not be black");
+    // The control: inside the cone the light adds to the ambient.
+    assert!(luminance(in_lit) > luminance(ambient.get_pixel(ix, iy).0) + 60);
+}
+
+#[test]
+fn three_coloured_lights_mix_where_they_overlap() {
+    let Some(mut run) = start("key l") else {
+        return;
+    };
+    // A fixed setup: the floor alone, so no body hides or shadows the point.
+    run.run.exercise_mut().scene.bodies.truncate(1);
+    run.script("");
+    let ex = run.exercise();
+    assert!(ex.three_lights && ex.active_spots().len() == 3);
+    assert_eq!(ex.maps().len(), 3);
+    let [red, green, blue] = ex.rgb.map(|s| s.view);
+    let margin = 3f32.to_radians();
+    let inside = |v: irg_core::scene::SpotlightView, p: Vec3| {
+        irg_core::scene::SpotlightView {
+            cutoff: v.cutoff - margin,
+            ..v
+        }
+        .in_cone(p)
+    };
+    let outside = |v: irg_core::scene::SpotlightView, p: Vec3| {
+        !irg_core::scene::SpotlightView {
+            cutoff: v.cutoff + margin,
+            ..v
+        }
+        .in_cone(p)
+    };
+    // Floor points lit by red and green but not blue; the one nearest the camera.
+    let point = (-40..=40)
+        .flat_map(|i| (-40..=40).map(move |k| Vec3::new(i as f32 * 0.2, 0.0, k as f32 * 0.2)))
+        .filter(|&p| inside(red, p) && inside(green, p) && outside(blue, p))
+        .max_by(|a, b| a.z.total_cmp(&b.z))
+        .expect("the red and green cones overlap outside the blue one");
+    let (x, y) = pixel_of(ex, point, SIZE);
+    let mixed = run.pixel(x, y);
+    let ambient = ambient_only(&mut run).get_pixel(x, y).0;
+    assert!(
+        mixed[0] as u32 > ambient[0] as u32 + 30,
+        "red missing at {point}: {mixed:?} vs {ambient:?}"
+    );
+    assert!(
+        mixed[1] as u32 > ambient[1] as u32 + 30,
+        "green missing at {point}: {mixed:?} vs {ambient:?}"
+    );
+    assert!(
+        mixed[2].abs_diff(ambient[2]) <= 2,
+        "blue must not reach {point}: {mixed:?} vs {ambient:?}"
+    );
+    assert_eq!(run.gl_errors(), 0);
+}
+
+#[test]
+fn every_key_changes_what_it_should_without_gl_errors() {
+    let Some(mut run) = start("") else { return };
+    let base = run.image.clone();
+    for key in ["b", "o", "c", "p"] {
+        run.script(&format!("key {key}"));
+        assert_ne!(base, run.image, "key {key} changed nothing");
+        run.script(&format!("key {key}"));
+    }
+    let fixes = run.exercise().fixes;
+    assert_eq!(fixes, vjezba10::Fixes::default());
+    // The overlay: the top-right corner shows the map, grey, its centre (the aim point) near/bright.
+    run.script("key m");
+    assert!(run.exercise().show_map);
+    let side = SIZE.1 / 3;
+    let centre = run.pixel(SIZE.0 - side / 2, side / 2);
+    assert!(
+        centre[0] == centre[1] && centre[1] == centre[2] && centre[0] > 100,
+        "{centre:?}"
+    );
+    run.script("key m");
+    // The resolution cycles and the maps follow at the next frame.
+    run.script("key r");
+    assert_eq!(run.exercise().resolution, 1024);
+    assert!(run.exercise().maps().iter().all(|m| m.resolution() == 1024));
+    // The light moves while an arrow is held and keeps aiming at its target.
+    let before = run.exercise().white[0];
+    run.script("down right; frames 10; up right");
+    let after = run.exercise().white[0];
+    assert!(after.view.position.x > before.view.position.x + 0.4);
+    assert!((after.view.axis() - (after.target - after.view.position).normalize()).length() < 1e-5);
+    assert_ne!(base, run.image);
+    assert_eq!(run.gl_errors(), 0);
+}
+
+#[test]
+fn nothing_is_uploaded_per_frame() {
+    let Some(mut run) = start("frames 3") else {
+        return;
+    };
+    let uploads: Vec<u32> = run
+        .exercise()
+        .scene
+        .meshes
+        .iter()
+        .map(|m| m.uploads())
+        .collect();
+    run.script("key l; frames 3");
+    let again: Vec<u32> = run
+        .exercise()
+        .scene
+        .meshes
+        .iter()
+        .map(|m| m.uploads())
+        .collect();
+    assert_eq!(uploads, again);
+}
+
+#[test]
+fn golden_image() {
+    let Some(run) = testing::run::<Vjezba10>(Some((640, 360)), "") else {
+        return;
+    };
+    assert_golden("vjezba10", &run.image, Tolerance::default());
+    drop(run);
+    let Some(run) = testing::run::<Vjezba10>(Some((640, 360)), "key l; key m") else {
+        return;
+    };
+    assert_golden("vjezba10-rgb", &run.image, Tolerance::default());
+}
+
+/// The performance figure of the issue: frame time at 1280 x 720 with the shadow pass and without
+/// it, in one run. `cargo test -p vjezba10 --test headless -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn frame_time_with_and_without_the_shadow_pass() {
+    let Some(mut run) = testing::run::<Vjezba10>(Some((1280, 720)), "frames 5") else {
+        return;
+    };
+    let measure = |run: &mut TestRun<Vjezba10>| {
+        use irg_core::glow::HasContext;
+        let frames = 60;
+        let start = std::time::Instant::now();
+        run.script(&format!("frames {frames}"));
+        // SAFETY: waits for the GPU on the run's current context.
+        unsafe { run.run.ctx().gl().finish() };
+        start.elapsed().as_secs_f64() * 1000.0 / (frames + 1) as f64
+    };
+    let with = measure(&mut run);
+    run.script("key x; frames 5");
+    let without = measure(&mut run);
+    println!(
+        "vjezba10 1280x720, shadow map {}: {with:.2} ms/frame with the shadow pass, {without:.2} ms without, ratio {:.2}",
+        run.exercise().resolution,
+        with / without
+    );
+}

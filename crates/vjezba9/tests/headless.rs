@@ -1,0 +1,111 @@
+//! vjezba9 on an offscreen context: the texture adds detail flat Phong lacks, each map changes the
+//! picture, side by side shows both, and a golden image.
+
+use image::RgbaImage;
+use irg_core::testing::{self, assert_golden, rgb8, Tolerance};
+use vjezba9::{Maps, Vjezba9, CLEAR};
+
+const SIZE: (u32, u32) = (420, 280);
+
+fn luminance(p: &image::Rgba<u8>) -> f64 {
+    p.0[..3].iter().map(|&v| v as f64).sum::<f64>() / 3.0
+}
+
+/// The fraction of horizontal neighbours, both on the head (not background), whose brightness
+/// differs by more than 6 levels: texture detail (seams, rivets) is such a step, smooth Phong
+/// shading changes by a level or two per pixel except at the few silhouette edges.
+fn detail(image: &RgbaImage) -> f64 {
+    let clear = rgb8(CLEAR);
+    let (mut sum, mut n) = (0.0, 0u32);
+    for y in 0..image.height() {
+        for x in 0..image.width() - 1 {
+            let (a, b) = (image.get_pixel(x, y), image.get_pixel(x + 1, y));
+            if a.0 != clear && b.0 != clear {
+                sum += ((luminance(a) - luminance(b)).abs() > 6.0) as u32 as f64;
+                n += 1;
+            }
+        }
+    }
+    assert!(n > 1000, "the head covers only {n} pixels");
+    sum / n as f64
+}
+
+fn differing(a: &RgbaImage, b: &RgbaImage) -> usize {
+    a.pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| p.0.iter().zip(q.0.iter()).any(|(x, y)| x.abs_diff(*y) > 4))
+        .count()
+}
+
+#[test]
+fn the_texture_adds_detail_that_flat_phong_lacks() {
+    let Some(mut run) = testing::run::<Vjezba9>(Some(SIZE), "") else {
+        return;
+    };
+    assert!(run.exercise().has_diffuse_map, "glava.mtl names map_Kd");
+    assert_eq!(run.exercise().maps, Maps::BASE);
+    let textured = detail(&run.image);
+    run.script("key t");
+    assert_eq!(run.exercise().maps, Maps::NONE);
+    let flat = detail(&run.image);
+    assert!(
+        textured > 2.0 * flat,
+        "textured {textured:.3} vs flat {flat:.3}"
+    );
+    assert_eq!(run.gl_errors(), 0);
+}
+
+#[test]
+fn every_map_changes_the_picture() {
+    let Some(mut run) = testing::run::<Vjezba9>(Some(SIZE), "") else {
+        return;
+    };
+    for key in ["1", "2", "3", "4"] {
+        let before = run.image.clone();
+        run.script(&format!("key {key}"));
+        let changed = differing(&before, &run.image);
+        assert!(changed > 50, "key {key} changed only {changed} pixels");
+    }
+    assert_eq!(run.exercise().maps, Maps::ALL);
+    // Normal mapping adds detail on top of the texture.
+    let all = detail(&run.image);
+    run.script("key 3");
+    assert!(all > detail(&run.image), "the normal map must add relief");
+    assert_eq!(run.gl_errors(), 0);
+}
+
+#[test]
+fn side_by_side_shows_unmapped_left_and_mapped_right() {
+    let Some(run) = testing::run::<Vjezba9>(Some((840, 280)), "key v") else {
+        return;
+    };
+    assert!(run.exercise().side_by_side);
+    let half = |x0: u32| image::imageops::crop_imm(&run.image, x0, 0, 420, 280).to_image();
+    let (left, right) = (half(0), half(420));
+    let (r, l) = (detail(&right), detail(&left));
+    assert!(r > 2.0 * l, "mapped {r:.3} vs unmapped {l:.3}");
+    assert_eq!(run.gl_errors(), 0);
+}
+
+#[test]
+fn a_model_without_textures_renders_with_its_colour() {
+    let path = irg_core::assets::workspace_root().join("resources/kocka.obj");
+    let Some(run) =
+        testing::run_with_model::<Vjezba9>(Some(SIZE), Some(path), "key 1; key 2; key 3; key 4")
+    else {
+        return;
+    };
+    assert!(!run.exercise().has_diffuse_map);
+    let clear = rgb8(CLEAR);
+    assert!(run.image.pixels().filter(|p| p.0 != clear).count() > 1000);
+    assert_eq!(run.gl_errors(), 0);
+}
+
+#[test]
+fn golden_image() {
+    let Some(run) = testing::run::<Vjezba9>(Some((600, 300)), "key 1; key 2; key 3; key 4; key v")
+    else {
+        return;
+    };
+    assert_golden("vjezba9", &run.image, Tolerance::default());
+}
