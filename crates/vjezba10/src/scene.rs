@@ -4,10 +4,10 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
-use irg_core::assets::import::{load_model, TextureKind};
+use irg_core::assets::import::TextureKind;
 use irg_core::gl::Texture;
 use irg_core::glam::{Quat, Vec3};
-use irg_core::scene::{merge_meshes, Material, Mesh, SpotlightView, Transform};
+use irg_core::scene::{Material, Mesh, SpotlightView, Transform};
 use irg_core::Ctx;
 
 /// One body of the scene.
@@ -53,14 +53,10 @@ impl Scene {
         };
         let mut texture_paths: Vec<PathBuf> = Vec::new();
         let mut model = |scene: &mut Scene, path: &Path| -> anyhow::Result<Model> {
-            let data = load_model(path)?;
-            // A missing texture is one of these; the body keeps its material colour.
-            for w in &data.warnings {
-                eprintln!("warning: {}: {w}", path.display());
-            }
-            let merged = merge_meshes(&data);
-            let mtl = data.materials.get(merged.material_index);
-            let texture = match mtl.and_then(|m| m.texture(TextureKind::Diffuse)) {
+            // A missing texture is only a warning; the body keeps its material colour.
+            let (mesh, mtl) = Mesh::load_with_material(ctx.gl_rc(), path)
+                .with_context(|| format!("loading {}", path.display()))?;
+            let texture = match mtl.texture(TextureKind::Diffuse) {
                 Some(p) => Some(match texture_paths.iter().position(|q| q == p) {
                     Some(i) => i,
                     None => {
@@ -73,13 +69,11 @@ impl Scene {
                 }),
                 None => None,
             };
-            let mesh = Mesh::new(ctx.gl_rc(), &merged)
-                .with_context(|| format!("uploading {}", path.display()))?;
             scene.meshes.push(mesh);
             Ok(Model {
                 mesh: scene.meshes.len() - 1,
                 texture,
-                material: mtl.map(Material::from).unwrap_or_default(),
+                material: Material::from(&mtl),
             })
         };
         let resource = |name: &str| ctx.assets().resource(name);

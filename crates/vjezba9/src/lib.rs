@@ -13,13 +13,11 @@ use std::rc::Rc;
 
 use anyhow::Context as _;
 use irg_core::app::{Control, Ctx, Exercise, Input, Key};
-use irg_core::assets::import::{load_model, MaterialData, TextureKind};
+use irg_core::assets::import::{MaterialData, TextureKind};
 use irg_core::gl::{Shader, Texture, Viewport};
 use irg_core::glam::{Mat3, Vec3};
 use irg_core::glow::{self, HasContext};
-use irg_core::scene::{
-    merge_meshes, Camera, FpsControls, Light, LightUniforms, Material, Mesh, Transform,
-};
+use irg_core::scene::{Camera, FpsControls, Light, LightUniforms, Material, Mesh, Transform};
 
 /// The clear colour.
 pub const CLEAR: [f32; 3] = [0.1, 0.1, 0.12];
@@ -88,9 +86,9 @@ const UNITS: [(u32, &str); 5] = [
 ];
 
 impl Textures {
-    fn load(gl: &Rc<glow::Context>, material: Option<&MaterialData>) -> anyhow::Result<Textures> {
+    fn load(gl: &Rc<glow::Context>, material: &MaterialData) -> anyhow::Result<Textures> {
         let map = |kind: TextureKind, neutral: [u8; 4]| -> anyhow::Result<Texture> {
-            Ok(match material.and_then(|m| m.texture(kind)) {
+            Ok(match material.texture(kind) {
                 Some(path) => Texture::load_or_fallback(gl, path),
                 None => Texture::solid(gl, neutral)?,
             })
@@ -151,25 +149,12 @@ pub struct Vjezba9 {
 impl Vjezba9 {
     /// Imports the model, normalises it into [-1, 1]^3 (lab 4) and loads its maps.
     fn load_head(ctx: &Ctx, path: &Path) -> anyhow::Result<(Mesh, Material, Textures, bool)> {
-        let model = load_model(path)?;
-        // A missing texture is among these; the head keeps its material colour.
-        for w in &model.warnings {
-            eprintln!("warning: {}: {w}", path.display());
-        }
-        let data = merge_meshes(&model);
-        let material = model.materials.get(data.material_index);
-        let mut mesh = Mesh::new(ctx.gl_rc(), &data)?;
+        // A missing texture is only a warning; the head keeps its material colour.
+        let (mut mesh, material) = Mesh::load_with_material(ctx.gl_rc(), path)?;
         mesh.normalize()?;
-        let textures = Textures::load(ctx.gl_rc(), material)?;
-        let has_diffuse = material
-            .and_then(|m| m.texture(TextureKind::Diffuse))
-            .is_some();
-        Ok((
-            mesh,
-            material.map(Material::from).unwrap_or_default(),
-            textures,
-            has_diffuse,
-        ))
+        let textures = Textures::load(ctx.gl_rc(), &material)?;
+        let has_diffuse = material.texture(TextureKind::Diffuse).is_some();
+        Ok((mesh, Material::from(&material), textures, has_diffuse))
     }
 
     fn draw_head(&self, viewport: Viewport, maps: Maps, ctx: &Ctx) {

@@ -5,7 +5,7 @@ use glam::{Mat3, Mat4, Vec2, Vec3};
 use glow::HasContext;
 
 use super::material::Material;
-use crate::assets::import::{load_model, ImportError, MeshData, ModelData};
+use crate::assets::import::{load_model, ImportError, MaterialData, MeshData, ModelData};
 use crate::geometry::{normalization_matrix, vertex_normals, Aabb, GeometryError};
 use crate::gl::as_bytes;
 
@@ -180,10 +180,20 @@ impl Mesh {
         Ok(mesh)
     }
 
-    /// Imports a model file, joins its meshes and uploads them; returns the mesh and the material
-    /// of its first part (the default material when the file has none). Import warnings (a missing
-    /// texture, skipped lines) are logged.
+    /// Imports a model file, joins its meshes and uploads them; returns the mesh and the Phong
+    /// material of its first part (the default material when the file has none).
     pub fn load(gl: &Rc<glow::Context>, path: &Path) -> Result<(Self, Material), MeshError> {
+        let (mesh, data) = Mesh::load_with_material(gl, path)?;
+        Ok((mesh, Material::from(&data)))
+    }
+
+    /// As [`Mesh::load`], but returns the whole material of the file, texture paths included
+    /// (labs 9 and 10 load its maps). Import warnings (a missing texture, skipped lines) are logged
+    /// as warnings, which the default log level shows.
+    pub fn load_with_material(
+        gl: &Rc<glow::Context>,
+        path: &Path,
+    ) -> Result<(Self, MaterialData), MeshError> {
         let model = load_model(path)?;
         for w in &model.warnings {
             log::warn!("{}: {w}", path.display());
@@ -192,7 +202,7 @@ impl Mesh {
         let material = model
             .materials
             .get(data.material_index)
-            .map(Material::from)
+            .cloned()
             .unwrap_or_default();
         Ok((Mesh::new(gl, &data)?, material))
     }
