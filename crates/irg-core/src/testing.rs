@@ -84,9 +84,8 @@ pub fn run_with_model<E: Exercise>(
     let lock = GL_LOCK
         .lock()
         .unwrap_or_else(|poisoned| poisoned.into_inner());
-    HOLDS_LOCK.with(|h| h.set(true));
     let steps: Vec<Step> = parse_script(script).unwrap_or_else(|e| panic!("bad test script: {e}"));
-    let mut run = match HeadlessRun::<E>::new(size, model.as_deref()) {
+    let run = match HeadlessRun::<E>::new(size, model.as_deref()) {
         Ok(r) => r,
         Err(e @ StartError::NoOpenGl { .. }) => {
             if std::env::var_os("CI").is_some() {
@@ -97,16 +96,19 @@ pub fn run_with_model<E: Exercise>(
         }
         Err(e) => panic!("{} failed to start: {e}", E::TITLE),
     };
-    for s in &steps {
-        run.apply(s).unwrap_or_else(|e| panic!("{e:#}"));
-    }
-    run.frame();
-    let image = run.screenshot();
-    Some(TestRun {
+    // Only a live TestRun marks the thread; a skipped run leaves it free for the next one.
+    HOLDS_LOCK.with(|h| h.set(true));
+    let mut test_run = TestRun {
         run,
-        image,
+        image: RgbaImage::new(1, 1),
         _lock: lock,
-    })
+    };
+    for s in &steps {
+        test_run.run.apply(s).unwrap_or_else(|e| panic!("{e:#}"));
+    }
+    test_run.run.frame();
+    test_run.image = test_run.run.screenshot();
+    Some(test_run)
 }
 
 /// Per-channel tolerance and pixel budget of a golden comparison.

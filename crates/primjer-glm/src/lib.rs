@@ -324,7 +324,7 @@ mod tests {
     }
 
     #[test]
-    fn a_triangle_through_the_origin_uses_the_row_replacement() {
+    fn a_triangle_in_a_plane_through_the_origin_uses_the_row_replacement() {
         // All of ABC in the xy plane: the z row of [A B C] is zero.
         let input = "barycentric\n1 1 0\n5 2 0\n1 4 0\n5 2 0";
         let out = run(input).unwrap();

@@ -255,6 +255,7 @@ impl Exercise for PrimjerOpenGl {
 
             panels[3].apply(gl);
             self.uniform_matrix.bind();
+            gl.bind_vertex_array(Some(self.vao_indexed));
             for m in instance_matrices() {
                 self.uniform_matrix.set_mat4("u_model", &m);
                 gl.draw_elements(

@@ -100,6 +100,7 @@ fn uniform_loop_and_instancing_draw_the_same_picture() {
             q.0
         );
     }
+    assert_eq!(run.gl_errors(), 0);
 }
 
 #[test]

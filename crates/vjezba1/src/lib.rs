@@ -187,7 +187,7 @@ impl Exercise for Vjezba1 {
         },
         Control {
             keys: "A",
-            action: "extra: antialiased lines (Xiaolin Wu)",
+            action: "extra: antialiased lines (Xiaolin Wu; replaces either Bresenham while on)",
         },
         Control {
             keys: "C",

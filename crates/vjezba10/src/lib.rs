@@ -12,9 +12,9 @@ mod scene;
 use std::rc::Rc;
 
 use anyhow::Context as _;
-use irg_core::app::{Control, Ctx, Exercise, Input, Key};
+use irg_core::app::{join_controls, Control, Ctx, Exercise, Input, Key};
 use irg_core::gl::Shader;
-use irg_core::glam::{Mat3, Vec3};
+use irg_core::glam::Vec3;
 use irg_core::glow::{self, HasContext};
 use irg_core::scene::{Camera, FpsControls, ShadowMap};
 
@@ -182,10 +182,7 @@ impl Vjezba10 {
         for body in &self.scene.bodies {
             let model = body.transform.model_matrix();
             s.set_mat4("u_model", &model);
-            s.set_mat3(
-                "u_normal_matrix",
-                &Mat3::from_mat4(model).inverse().transpose(),
-            );
+            s.set_mat3("u_normal_matrix", &irg_core::math::normal_matrix(&model));
             body.material.apply(s);
             s.set_bool("u_textured", body.texture.is_some());
             if let Some(t) = body.texture {
@@ -260,51 +257,54 @@ const SPOT_UNIFORMS: [[&str; 8]; 3] = [
     ],
 ];
 
+/// The lab's own keys, after the camera's.
+const OWN_CONTROLS: &[Control] = &[
+    Control {
+        keys: "arrows, +/-",
+        action: "move the light(s): x/z, up/down (they stay aimed)",
+    },
+    Control {
+        keys: "L",
+        action: "one white spotlight / three red, green, blue ones",
+    },
+    Control {
+        keys: "X",
+        action: "shadows on/off (off: pass 1 skipped)",
+    },
+    Control {
+        keys: "M",
+        action: "show the shadow map in the top-right corner",
+    },
+    Control {
+        keys: "B",
+        action: "constant depth bias on/off (acne vs peter-panning)",
+    },
+    Control {
+        keys: "O",
+        action: "slope-scaled bias (glPolygonOffset) in pass 1 on/off",
+    },
+    Control {
+        keys: "C",
+        action: "cull front faces in pass 1 on/off",
+    },
+    Control {
+        keys: "P",
+        action: "PCF 3x3 filtering on/off",
+    },
+    Control {
+        keys: "R",
+        action: "shadow map resolution 256/512/1024/2048",
+    },
+];
+
+/// The camera of lab 5, then the lab's own keys.
+const CONTROLS: [Control; FpsControls::HELP.len() + OWN_CONTROLS.len()] =
+    join_controls(&[FpsControls::HELP, OWN_CONTROLS]);
+
 impl Exercise for Vjezba10 {
     const TITLE: &'static str = "vjezba10: shadow maps";
     const SIZE: (u32, u32) = (1280, 720);
-    const CONTROLS: &'static [Control] = &[
-        Control {
-            keys: "W/S A/D E/Q, Tab, mouse",
-            action: "camera (as in vjezba5a)",
-        },
-        Control {
-            keys: "arrows, +/-",
-            action: "move the light(s): x/z, up/down (they stay aimed)",
-        },
-        Control {
-            keys: "L",
-            action: "one white spotlight / three red, green, blue ones",
-        },
-        Control {
-            keys: "X",
-            action: "shadows on/off (off: pass 1 skipped)",
-        },
-        Control {
-            keys: "M",
-            action: "show the shadow map in the top-right corner",
-        },
-        Control {
-            keys: "B",
-            action: "constant depth bias on/off (acne vs peter-panning)",
-        },
-        Control {
-            keys: "O",
-            action: "slope-scaled bias (glPolygonOffset) in pass 1 on/off",
-        },
-        Control {
-            keys: "C",
-            action: "cull front faces in pass 1 on/off",
-        },
-        Control {
-            keys: "P",
-            action: "PCF 3x3 filtering on/off",
-        },
-        Control {
-            keys: "R",
-            action: "shadow map resolution 256/512/1024/2048",
-        },
-    ];
+    const CONTROLS: &'static [Control] = &CONTROLS;
 
     fn new(ctx: &mut Ctx) -> anyhow::Result<Self> {
         let head = ctx.model_path("glava/glava.obj")?;

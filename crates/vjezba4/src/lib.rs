@@ -167,8 +167,10 @@ pub fn resource_models(ctx: &Ctx) -> Vec<PathBuf> {
         .iter()
         .filter_map(|name| ctx.assets().resource(name).ok())
         .collect();
-    let scene_dir = ctx.assets().root().join("resources").join("scene");
-    let mut scene: Vec<PathBuf> = std::fs::read_dir(&scene_dir)
+    let mut scene: Vec<PathBuf> = ctx
+        .assets()
+        .resource_dir()
+        .and_then(|d| std::fs::read_dir(d.join("scene")).ok())
         .map(|dir| {
             dir.filter_map(|e| e.ok().map(|e| e.path()))
                 .filter(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("obj")))

@@ -61,7 +61,7 @@ pub trait Variant: 'static {
 pub struct GlamMatrices;
 
 const CONTROLS_5A: [Control; FpsControls::HELP.len() + SCENE_KEYS.len()] =
-    scene::join(&[FpsControls::HELP, SCENE_KEYS]);
+    irg_core::app::join_controls(&[FpsControls::HELP, SCENE_KEYS]);
 
 impl Variant for GlamMatrices {
     const TITLE: &'static str = "vjezba5a: matrices by glam";

@@ -62,27 +62,6 @@ pub const SCENE_KEYS: &[Control] = &[
     },
 ];
 
-/// Joins control lists at compile time, so every exercise lists the shared keys without copying
-/// them: `const C: [Control; N] = join(&[FpsControls::HELP, SCENE_KEYS, OWN])`.
-pub const fn join<const N: usize>(parts: &[&[Control]]) -> [Control; N] {
-    let mut out = [Control {
-        keys: "",
-        action: "",
-    }; N];
-    let (mut i, mut k) = (0, 0);
-    while i < parts.len() {
-        let mut j = 0;
-        while j < parts[i].len() {
-            out[k] = parts[i][j];
-            k += 1;
-            j += 1;
-        }
-        i += 1;
-    }
-    assert!(k == N, "join: N must be the total number of controls");
-    out
-}
-
 /// What is steered: the camera or one of the objects (the extra task "any object can be
 /// registered for the user's commands").
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -11,7 +11,7 @@ use vjezba5a::{Lab5, MatrixSource, Variant, DROP_Z_CONTROL, SCENE_KEYS};
 pub struct OwnMatrices;
 
 const CONTROLS_5B: [Control; FpsControls::HELP.len() + SCENE_KEYS.len() + 1] =
-    vjezba5a::scene::join(&[FpsControls::HELP, SCENE_KEYS, &[DROP_Z_CONTROL]]);
+    irg_core::app::join_controls(&[FpsControls::HELP, SCENE_KEYS, &[DROP_Z_CONTROL]]);
 
 impl Variant for OwnMatrices {
     const TITLE: &'static str = "vjezba5b: our own matrices";

@@ -4,12 +4,12 @@
 //! after dividing by w). For comparison a key lets OpenGL cull (`glCullFace(GL_BACK)`), another
 //! shows every edge. The camera, the object selection and the extras are lab 5's ([`Lab5Scene`]).
 
+use irg_core::app::join_controls;
 use irg_core::app::{Control, Ctx, Exercise, Input, Key};
 use irg_core::gl::Shader;
 use irg_core::glam::{Quat, Vec3};
 use irg_core::glow::{self, HasContext};
 use irg_core::scene::{FpsControls, Transform};
-use vjezba5a::scene::join;
 use vjezba5a::{Instance, Lab5Scene, MatrixSource, CLEAR, COLOR_1, COLOR_2, SCENE_KEYS};
 
 /// How back faces are removed.
@@ -36,7 +36,7 @@ pub const CULLING_KEYS: &[Control] = &[
 ];
 
 const CONTROLS_6: [Control; FpsControls::HELP.len() + SCENE_KEYS.len() + CULLING_KEYS.len()] =
-    join(&[FpsControls::HELP, SCENE_KEYS, CULLING_KEYS]);
+    join_controls(&[FpsControls::HELP, SCENE_KEYS, CULLING_KEYS]);
 
 /// Where the two bodies stand: body 1 (scene-space culling) left of the origin as the default
 /// camera sees it, body 2 (projection-space culling) right of it and turned, both at 0.7 scale.

@@ -8,7 +8,7 @@
 //! points; the curve built in a geometry shader; the interpolating curve through all points.
 
 use anyhow::Context as _;
-use irg_core::app::{concat_controls, Control, Ctx, Exercise, Input, Key};
+use irg_core::app::{join_controls, Control, Ctx, Exercise, Input, Key};
 use irg_core::gl::Shader;
 use irg_core::glam::{Mat4, Quat, Vec3};
 use irg_core::glow::{self, HasContext};
@@ -110,7 +110,7 @@ const OWN_CONTROLS: &[Control] = &[
 ];
 
 const CONTROL_COUNT: usize = FpsControls::HELP.len() + OWN_CONTROLS.len();
-const CONTROLS: [Control; CONTROL_COUNT] = concat_controls(FpsControls::HELP, OWN_CONTROLS);
+const CONTROLS: [Control; CONTROL_COUNT] = join_controls(&[FpsControls::HELP, OWN_CONTROLS]);
 
 /// The exercise: the camera, the control points and their curves, the flight.
 pub struct Vjezba7 {

@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU32, Ordering};
 
-use irg_core::glam::{Mat3, Vec2, Vec3};
+use irg_core::glam::{Vec2, Vec3};
 use irg_core::scene::{Camera, Light, LightingOptions, Material, Transform};
 use irg_core::testing::{self, rgb8};
 
@@ -76,7 +76,7 @@ pub fn expected<M: Method>(
     let (origin, dir) = pixel_ray(&demo.camera, size, px, py);
     let mesh = demo.shown_mesh();
     let model = demo.shown().transform.model_matrix();
-    let normal_matrix = Mat3::from_mat4(model).inverse().transpose();
+    let normal_matrix = irg_core::math::normal_matrix(&model);
     let material = &demo.shown().material;
     let (lights, options, eye) = (demo.lights(), &demo.options, demo.camera.transform.position);
     let shade = |p: Vec3, n: Vec3| options.shade(lights, material, p, n, eye);

@@ -5,7 +5,7 @@
 use std::marker::PhantomData;
 
 use anyhow::Context as _;
-use irg_core::app::{Control, Ctx, Exercise, Input, Key};
+use irg_core::app::{join_controls, Control, Ctx, Exercise, Input, Key};
 use irg_core::gl::Shader;
 use irg_core::glam::{Mat4, Vec3};
 use irg_core::glow::{self, HasContext};
@@ -46,12 +46,8 @@ pub const LIGHT_SPEED: f32 = 2.0;
 /// Roughness change per press of + or -.
 pub const ROUGHNESS_STEP: f32 = 0.1;
 
-/// The controls of all three binaries.
-pub const CONTROLS: &[Control] = &[
-    Control {
-        keys: "W/S A/D E/Q, Tab, mouse",
-        action: "camera (lab 5): move; Tab captures the mouse to turn",
-    },
+/// The lab's own keys; [`CONTROLS`] puts the camera's first.
+const OWN_CONTROLS: &[Control] = &[
     Control {
         keys: "arrows",
         action: "move the light left/right, up/down (Shift+Up/Down: nearer/farther)",
@@ -97,6 +93,10 @@ pub const CONTROLS: &[Control] = &[
         action: "sums above 1: clamp / scale by the largest channel / Reinhard",
     },
 ];
+
+/// The controls of all three binaries: the camera of lab 5, then the lab's own.
+pub const CONTROLS: [Control; FpsControls::HELP.len() + OWN_CONTROLS.len()] =
+    join_controls(&[FpsControls::HELP, OWN_CONTROLS]);
 
 /// The white light of the exercise, in front of the model, above and to the right of the eye.
 pub fn white_light() -> Light {
@@ -308,7 +308,7 @@ fn light_marker(ctx: &Ctx) -> anyhow::Result<Lines> {
 
 impl<M: Method> Exercise for ShadingDemo<M> {
     const TITLE: &'static str = M::TITLE;
-    const CONTROLS: &'static [Control] = CONTROLS;
+    const CONTROLS: &'static [Control] = &CONTROLS;
 
     fn new(ctx: &mut Ctx) -> anyhow::Result<Self> {
         // Compiled once; only uniforms change per frame.

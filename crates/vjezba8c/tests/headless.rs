@@ -1,8 +1,6 @@
 //! vjezba8c headless: the per-fragment Phong model equals the CPU reference, the keys do what
 //! CONTROLS says, the z-buffer lesson, golden images, and the frame-time benchmark (ignored).
 
-use irg_core::app::{Ctx, Exercise, HeadlessRun};
-use irg_core::glow::{self, HasContext};
 use irg_core::scene::{Components, ToneMap};
 use irg_core::testing::{self, assert_golden, Tolerance};
 use vjezba8c::checks::{self, option_variants};
@@ -162,64 +160,10 @@ fn the_three_copies_of_the_glsl_phong_model_are_identical() {
     );
 }
 
-/// Clear + readback only: the baseline of the frame-time benchmark.
-struct EmptyFrame;
-
-impl Exercise for EmptyFrame {
-    const TITLE: &'static str = "empty frame";
-    fn new(_ctx: &mut Ctx) -> anyhow::Result<Self> {
-        Ok(EmptyFrame)
-    }
-    fn render(&mut self, ctx: &mut Ctx) {
-        // SAFETY: a clear on the current context.
-        unsafe {
-            ctx.gl().clear_color(0.05, 0.05, 0.08, 1.0);
-            ctx.gl()
-                .clear(glow::COLOR_BUFFER_BIT | glow::DEPTH_BUFFER_BIT);
-        }
-    }
-}
-
-fn frame_time<E: Exercise>(frames: u32) -> Option<f64> {
-    let mut run = match HeadlessRun::<E>::new(Some((1280, 720)), None) {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("skipped: {e}");
-            return None;
-        }
-    };
-    for _ in 0..5 {
-        run.frame();
-        let _ = run.screenshot();
-    }
-    let start = std::time::Instant::now();
-    for _ in 0..frames {
-        run.frame();
-        // The readback waits for the frame to finish, so the time covers the GPU's work too.
-        let _ = run.screenshot();
-    }
-    Some(start.elapsed().as_secs_f64() / frames as f64)
-}
-
-/// `cargo test -p vjezba8c --test headless -- --ignored --nocapture frame_time`
+/// `cargo xtask bench`, or `cargo test --release -p vjezba8c --test headless -- --ignored
+/// --nocapture frame_time`: the head with Phong shading at 1280x720 against an empty frame.
 #[test]
 #[ignore = "benchmark: run on purpose, prints timings"]
 fn frame_time_of_the_head_against_an_empty_frame() {
-    let frames = std::env::var("FRAMES")
-        .ok()
-        .and_then(|f| f.parse().ok())
-        .unwrap_or(60);
-    let Some(empty) = frame_time::<EmptyFrame>(frames) else {
-        return;
-    };
-    let Some(head) = frame_time::<Vjezba8c>(frames) else {
-        return;
-    };
-    let renderer = irg_core::app::describe_headless()
-        .map(|i| format!("{i:?}"))
-        .unwrap_or_default();
-    println!("vjezba8c 1280x720, {frames} frames, {renderer}");
-    println!("empty frame (clear + readback): {:.3} ms", empty * 1e3);
-    println!("head, Phong per fragment:       {:.3} ms", head * 1e3);
-    println!("ratio head / empty:             {:.2}", head / empty);
+    testing::report_frame_time::<Vjezba8c>((1280, 720), "", 60);
 }

@@ -12,10 +12,10 @@ use std::path::Path;
 use std::rc::Rc;
 
 use anyhow::Context as _;
-use irg_core::app::{Control, Ctx, Exercise, Input, Key};
+use irg_core::app::{join_controls, Control, Ctx, Exercise, Input, Key};
 use irg_core::assets::import::{MaterialData, TextureKind};
 use irg_core::gl::{Shader, Texture, Viewport};
-use irg_core::glam::{Mat3, Vec3};
+use irg_core::glam::Vec3;
 use irg_core::glow::{self, HasContext};
 use irg_core::scene::{Camera, FpsControls, Light, LightUniforms, Material, Mesh, Transform};
 
@@ -173,42 +173,45 @@ impl Vjezba9 {
     }
 }
 
+/// The lab's own keys, after the camera's.
+const OWN_CONTROLS: &[Control] = &[
+    Control {
+        keys: "Left/Right",
+        action: "turn the head",
+    },
+    Control {
+        keys: "T",
+        action: "diffuse texture (map_Kd) on/off: off is Kd, as in vjezba8c",
+    },
+    Control {
+        keys: "1",
+        action: "ambient occlusion map (_Ao.png) on/off",
+    },
+    Control {
+        keys: "2",
+        action: "glossiness map (_Glossiness.png) on/off",
+    },
+    Control {
+        keys: "3",
+        action: "normal map (_Normal.png) on/off",
+    },
+    Control {
+        keys: "4",
+        action: "parallax mapping (_Height.png) on/off",
+    },
+    Control {
+        keys: "V",
+        action: "side by side: unmapped left, mapped right",
+    },
+];
+
+/// The camera of lab 5, then the lab's own keys.
+const CONTROLS: [Control; FpsControls::HELP.len() + OWN_CONTROLS.len()] =
+    join_controls(&[FpsControls::HELP, OWN_CONTROLS]);
+
 impl Exercise for Vjezba9 {
     const TITLE: &'static str = "vjezba9: textures";
-    const CONTROLS: &'static [Control] = &[
-        Control {
-            keys: "W/S A/D E/Q, Tab, mouse",
-            action: "camera (as in vjezba5a)",
-        },
-        Control {
-            keys: "Left/Right",
-            action: "turn the head",
-        },
-        Control {
-            keys: "T",
-            action: "diffuse texture (map_Kd) on/off: off is Kd, as in vjezba8c",
-        },
-        Control {
-            keys: "1",
-            action: "ambient occlusion map (_Ao.png) on/off",
-        },
-        Control {
-            keys: "2",
-            action: "glossiness map (_Glossiness.png) on/off",
-        },
-        Control {
-            keys: "3",
-            action: "normal map (_Normal.png) on/off",
-        },
-        Control {
-            keys: "4",
-            action: "parallax mapping (_Height.png) on/off",
-        },
-        Control {
-            keys: "V",
-            action: "side by side: unmapped left, mapped right",
-        },
-    ];
+    const CONTROLS: &'static [Control] = &CONTROLS;
 
     fn new(ctx: &mut Ctx) -> anyhow::Result<Self> {
         let path = ctx.model_path("glava/glava.obj")?;
@@ -276,10 +279,7 @@ impl Exercise for Vjezba9 {
         s.bind();
         let model = self.head.model_matrix();
         s.set_mat4("u_model", &model);
-        s.set_mat3(
-            "u_normal_matrix",
-            &Mat3::from_mat4(model).inverse().transpose(),
-        );
+        s.set_mat3("u_normal_matrix", &irg_core::math::normal_matrix(&model));
         s.set_mat4("u_view", &self.camera.view_matrix());
         s.set_vec3("u_eye", self.camera.transform.position);
         s.set_f32("u_parallax_scale", self.parallax_scale);

@@ -7,7 +7,7 @@ use glow::HasContext;
 
 use super::input::{Input, Key};
 use crate::assets::{AssetError, Assets};
-use crate::gl::{GlErrorCounter, Shader, ShaderError};
+use crate::gl::{GlErrorCounter, Shader, ShaderError, WeakShader};
 
 /// What an exercise sees of the runtime: the GL context, the asset folders, the drawable size, held
 /// keys and the cursor, time, and a few requests back to the runner (quit, grab the mouse).
@@ -22,7 +22,7 @@ pub struct Ctx {
     keys_down: HashSet<Key>,
     cursor: Option<(f64, f64)>,
     errors: GlErrorCounter,
-    shaders: Vec<Shader>,
+    shaders: Vec<WeakShader>,
     pub(crate) quit_requested: bool,
     pub(crate) grab_requested: Option<bool>,
     pub(crate) animating: bool,
@@ -86,7 +86,7 @@ impl Ctx {
     /// Loads a shader program from files under `shaders/` and registers it for hot reload.
     pub fn load_shader(&mut self, files: &[&str]) -> Result<Shader, ShaderError> {
         let shader = Shader::from_files(&self.gl, &self.assets, files)?;
-        self.shaders.push(shader.clone());
+        self.shaders.push(shader.downgrade());
         Ok(shader)
     }
 
@@ -94,7 +94,9 @@ impl Ctx {
     /// and leave the old program in use. Returns how many were rebuilt.
     pub fn reload_shaders(&mut self, changed: &[PathBuf]) -> usize {
         let mut rebuilt = 0;
-        for shader in &self.shaders {
+        // Programs the exercise dropped are forgotten here.
+        self.shaders.retain(|w| w.upgrade().is_some());
+        for shader in self.shaders.iter().filter_map(WeakShader::upgrade) {
             if !changed.iter().any(|c| shader.uses_file(c)) {
                 continue;
             }

@@ -133,8 +133,14 @@ impl<E: Exercise> HeadlessRun<E> {
         let errors = GlErrorCounter::default();
         errors.install(&mut gl);
         let gl = Rc::new(gl);
-        let target =
-            OffscreenTarget::new(&gl, size).map_err(|e| no_egl("offscreen framebuffer", e))?;
+        let target = OffscreenTarget::new(&gl, size).map_err(|e| {
+            // OpenGL works; the size does not (larger than the driver's limit, or no memory).
+            StartError::Exercise(anyhow::anyhow!(
+                "cannot make an offscreen framebuffer of {}x{}: {e}",
+                size.0,
+                size.1
+            ))
+        })?;
         let assets = Assets::locate().map_err(|e| StartError::Exercise(e.into()))?;
         let mut ctx = Ctx::new(
             Rc::clone(&gl),
@@ -226,7 +232,14 @@ impl<E: Exercise> HeadlessRun<E> {
     pub fn apply(&mut self, step: &Step) -> anyhow::Result<()> {
         match step {
             Step::Event(e) => self.send(e),
-            Step::Frames(n) => (0..*n).for_each(|_| self.frame()),
+            Step::Frames(n) => {
+                for _ in 0..*n {
+                    if self.ctx.quit_requested {
+                        break;
+                    }
+                    self.frame();
+                }
+            }
             Step::Resize(w, h) => self.resize(*w, *h).map_err(anyhow::Error::msg)?,
             Step::Screenshot(p) => {
                 if self.frames == 0 {

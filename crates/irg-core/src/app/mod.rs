@@ -30,20 +30,32 @@ pub struct Control {
     pub action: &'static str,
 }
 
-/// `a` then `b` in one array, at compile time, so an exercise's `CONTROLS` can start with shared
-/// lines (for example [`crate::scene::FpsControls::HELP`]) without copying them:
-/// `const CONTROLS: [Control; 5 + 2] = concat_controls(FpsControls::HELP, OWN);`
-pub const fn concat_controls<const N: usize>(a: &[Control], b: &[Control]) -> [Control; N] {
-    assert!(a.len() + b.len() == N, "N must be the sum of both lengths");
+/// Joins lists of controls into one array at compile time, so an exercise's `CONTROLS` can start
+/// with shared lines (for example [`crate::scene::FpsControls::HELP`]) without copying them:
+/// `const CONTROLS: [Control; N] = join_controls(&[FpsControls::HELP, OWN]);`
+pub const fn join_controls<const N: usize>(parts: &[&[Control]]) -> [Control; N] {
     let mut out = [Control {
         keys: "",
         action: "",
     }; N];
-    let mut i = 0;
-    while i < N {
-        out[i] = if i < a.len() { a[i] } else { b[i - a.len()] };
+    let (mut i, mut k) = (0, 0);
+    while i < parts.len() {
+        let mut j = 0;
+        while j < parts[i].len() {
+            assert!(
+                k < N,
+                "join_controls: N is smaller than the number of controls"
+            );
+            out[k] = parts[i][j];
+            k += 1;
+            j += 1;
+        }
         i += 1;
     }
+    assert!(
+        k == N,
+        "join_controls: N must be the total number of controls"
+    );
     out
 }
 

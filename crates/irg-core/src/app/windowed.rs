@@ -18,7 +18,7 @@ use glutin::prelude::*;
 use glutin::surface::{Surface, SwapInterval, WindowSurface};
 use glutin_winit::{DisplayBuilder, GlWindow};
 use winit::application::ApplicationHandler;
-use winit::dpi::{LogicalSize, PhysicalSize};
+use winit::dpi::PhysicalSize;
 use winit::event::{DeviceEvent, DeviceId, ElementState, KeyEvent, MouseScrollDelta, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::keyboard::{Key as WinitKey, NamedKey};
@@ -116,7 +116,7 @@ impl<E: Exercise> App<E> {
         let size = self.options.size.unwrap_or(E::SIZE);
         let attributes = Window::default_attributes()
             .with_title(E::TITLE)
-            .with_inner_size(LogicalSize::new(size.0, size.1))
+            .with_inner_size(PhysicalSize::new(size.0, size.1))
             .with_resizable(true);
         let template = ConfigTemplateBuilder::new()
             .with_depth_size(24)
@@ -239,6 +239,8 @@ impl<E: Exercise> App<E> {
         };
         live.ctx.begin_frame();
         live.exercise.render(&mut live.ctx);
+        // The exercise may have left its own framebuffer bound (a shadow map).
+        live.ctx.bind_screen();
         let image = read_pixels_rgba(live.ctx.gl(), live.ctx.size());
         save_png(&image, path)?;
         println!("screenshot: {}", path.display());
@@ -274,6 +276,7 @@ impl<E: Exercise> App<E> {
         let last = self.frames_left == Some(1) && self.script.is_empty() && self.wait_frames == 0;
         if last {
             if let Some(path) = self.options.screenshot.clone() {
+                live.ctx.bind_screen();
                 let image = read_pixels_rgba(live.ctx.gl(), live.ctx.size());
                 if let Err(e) = save_png(&image, &path) {
                     return self.fail(event_loop, e);
@@ -486,11 +489,11 @@ impl<E: Exercise> ApplicationHandler<UserEvent> for App<E> {
                     winit::event::MouseButton::Middle => MouseButton::Middle,
                     _ => return,
                 };
-                let (x, y) = self
-                    .live
-                    .as_ref()
-                    .and_then(|l| l.ctx.cursor())
-                    .unwrap_or((0.0, 0.0));
+                // A press before the cursor was ever seen has no position: drop it rather than
+                // report a click in the corner.
+                let Some((x, y)) = self.live.as_ref().and_then(|l| l.ctx.cursor()) else {
+                    return;
+                };
                 self.send(match state {
                     ElementState::Pressed => Input::MousePress { button, x, y },
                     ElementState::Released => Input::MouseRelease { button, x, y },

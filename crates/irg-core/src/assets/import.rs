@@ -498,11 +498,24 @@ pub fn resolve_texture_path(model_dir: &Path, raw: &str) -> PathBuf {
         .components()
         .filter(|c| !matches!(c, Component::CurDir))
         .collect();
-    if cleaned.is_absolute() {
+    let resolved = if cleaned.is_absolute() {
         cleaned
     } else {
         model_dir.join(cleaned)
+    };
+    if resolved.exists() {
+        return resolved;
     }
+    // Exporters write absolute paths of the author's machine (`C:\Users\...\tex.png`): when the
+    // path as written is not there, the file beside the model (or in its textures/) is meant.
+    let beside = resolved
+        .file_name()
+        .map(|name| [model_dir.join(name), model_dir.join("textures").join(name)]);
+    beside
+        .into_iter()
+        .flatten()
+        .find(|p| p.exists())
+        .unwrap_or(resolved)
 }
 
 #[cfg(test)]
@@ -823,5 +836,20 @@ mod tests {
                 assert_eq!((mesh.positions.len(), mesh.triangle_count()), (24, 12));
             }
         }
+    }
+
+    #[test]
+    fn foreign_absolute_paths_fall_back_to_the_model_folder() {
+        let dir = TempDir::new("foreign");
+        std::fs::create_dir_all(dir.0.join("textures")).unwrap();
+        std::fs::write(dir.0.join("textures/skin.png"), b"x").unwrap();
+        std::fs::write(dir.0.join("eye.png"), b"x").unwrap();
+        let r = resolve_texture_path(&dir.0, r"C:\Users\author\maps\skin.png");
+        assert_eq!(r, dir.0.join("textures/skin.png"));
+        let r = resolve_texture_path(&dir.0, "/home/author/eye.png");
+        assert_eq!(r, dir.0.join("eye.png"));
+        // Nothing anywhere: the path as written, so the warning names it.
+        let r = resolve_texture_path(&dir.0, "maps/none.png");
+        assert_eq!(r, dir.0.join("maps/none.png"));
     }
 }

@@ -92,9 +92,17 @@ impl Assets {
         }
     }
 
-    /// The first root: where `resources/` of this run lives.
+    /// The first root found (the one with the highest priority).
     pub fn root(&self) -> &Path {
         &self.roots[0]
+    }
+
+    /// The `resources/` folder in use: that of the first root that has one.
+    pub fn resource_dir(&self) -> Option<PathBuf> {
+        self.roots
+            .iter()
+            .map(|r| r.join("resources"))
+            .find(|d| d.is_dir())
     }
 
     /// Path of a shader file, e.g. `shader("vjezba3/triangle.vert")`.

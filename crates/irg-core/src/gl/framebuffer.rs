@@ -23,7 +23,10 @@ impl OffscreenTarget {
                 depth,
                 size: (0, 0),
             };
-            target.allocate(gl, size)?;
+            if let Err(e) = target.allocate(gl, size) {
+                target.destroy(gl);
+                return Err(e);
+            }
             Ok(OffscreenTarget { size, ..target })
         }
     }

@@ -11,7 +11,7 @@ pub use debug::GlErrorCounter;
 pub use framebuffer::OffscreenTarget;
 pub use raster_view::*;
 pub use readback::read_pixels_rgba;
-pub use shader::{Shader, ShaderError, ShaderStage};
+pub use shader::{Shader, ShaderError, ShaderStage, WeakShader};
 pub use texture::*;
 
 /// The OpenGL version every exercise needs (core profile).
@@ -94,4 +94,14 @@ impl Viewport {
             && gy >= self.y
             && gy < self.y + self.height
     }
+}
+
+/// The rows of an image in reverse order. GL's pixel transfers start at the bottom row, image
+/// files at the top, so every upload and read-back flips once, here.
+pub(crate) fn flip_rows(bytes: &[u8], row_len: usize) -> Vec<u8> {
+    let mut flipped = Vec::with_capacity(bytes.len());
+    for row in bytes.chunks_exact(row_len.max(1)).rev() {
+        flipped.extend_from_slice(row);
+    }
+    flipped
 }

@@ -1,12 +1,16 @@
 use glow::HasContext;
 
+use super::flip_rows;
+
 /// Reads the currently bound read framebuffer into an image that is right side up: `glReadPixels`
 /// starts at the bottom row, PNG at the top, so rows are flipped here, once, for every caller.
 pub fn read_pixels_rgba(gl: &glow::Context, (w, h): (u32, u32)) -> image::RgbaImage {
     let row = w as usize * 4;
     let mut data = vec![0u8; row * h as usize];
     // SAFETY: the buffer holds exactly w*h RGBA8 pixels; PACK_ALIGNMENT 1 means no row padding.
+    // The caller's alignment is restored afterwards.
     unsafe {
+        let alignment = gl.get_parameter_i32(glow::PACK_ALIGNMENT);
         gl.pixel_store_i32(glow::PACK_ALIGNMENT, 1);
         gl.read_pixels(
             0,
@@ -17,10 +21,8 @@ pub fn read_pixels_rgba(gl: &glow::Context, (w, h): (u32, u32)) -> image::RgbaIm
             glow::UNSIGNED_BYTE,
             glow::PixelPackData::Slice(Some(&mut data)),
         );
+        gl.pixel_store_i32(glow::PACK_ALIGNMENT, alignment);
     }
-    let mut flipped = Vec::with_capacity(data.len());
-    for r in data.chunks_exact(row).rev() {
-        flipped.extend_from_slice(r);
-    }
-    image::RgbaImage::from_raw(w, h, flipped).unwrap_or_else(|| image::RgbaImage::new(w, h))
+    image::RgbaImage::from_raw(w, h, flip_rows(&data, row))
+        .unwrap_or_else(|| image::RgbaImage::new(w, h))
 }

@@ -2,7 +2,7 @@ use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
-use std::rc::Rc;
+use std::rc::{Rc, Weak};
 
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use glow::HasContext;
@@ -235,7 +235,24 @@ impl fmt::Debug for Shader {
     }
 }
 
+/// A handle to a [`Shader`] that does not keep it alive: the runtime's hot-reload list holds
+/// these, so a program the exercise dropped is freed and never rebuilt.
+#[derive(Clone)]
+pub struct WeakShader(Weak<ShaderInner>);
+
+impl WeakShader {
+    /// The shader, if it is still in use.
+    pub fn upgrade(&self) -> Option<Shader> {
+        self.0.upgrade().map(|inner| Shader { inner })
+    }
+}
+
 impl Shader {
+    /// A handle that does not keep the program alive.
+    pub fn downgrade(&self) -> WeakShader {
+        WeakShader(Rc::downgrade(&self.inner))
+    }
+
     /// Builds a program from shader files under `shaders/`, e.g.
     /// `["primjer-opengl/panel.vert", "primjer-opengl/panel.frag"]`; the stage follows the extension.
     pub fn from_files(
@@ -305,18 +322,6 @@ impl Shader {
             Source::File(p) => same_file(p, path),
             Source::Text { .. } => false,
         })
-    }
-
-    /// Files of the program (for the hot-reload watcher).
-    pub fn files(&self) -> Vec<PathBuf> {
-        self.inner
-            .stages
-            .iter()
-            .filter_map(|(_, s)| match s {
-                Source::File(p) => Some(p.clone()),
-                Source::Text { .. } => None,
-            })
-            .collect()
     }
 
     /// The GL program, for calls this wrapper does not cover.

@@ -12,6 +12,8 @@ use std::rc::Rc;
 use glow::HasContext;
 use image::{ColorType, DynamicImage, ImageReader};
 
+use super::flip_rows;
+
 /// Why a texture could not be made. Every message names the file (or says it was generated data).
 #[derive(Debug, thiserror::Error)]
 pub enum TextureError {
@@ -133,15 +135,6 @@ impl PixelLayout {
         };
         Some(layout)
     }
-}
-
-/// `image` keeps rows top first; GL wants the bottom row first (see the module comment).
-fn flip_rows(bytes: &[u8], row_len: usize) -> Vec<u8> {
-    let mut flipped = Vec::with_capacity(bytes.len());
-    for row in bytes.chunks_exact(row_len.max(1)).rev() {
-        flipped.extend_from_slice(row);
-    }
-    flipped
 }
 
 /// A 2D texture: mipmapped, repeating, linearly filtered. Deleted when dropped.

@@ -53,3 +53,10 @@ pub enum MathError {
         reason: &'static str,
     },
 }
+
+/// The matrix that takes normals to world space with a model matrix `m`: mat3(transpose(inverse(m)))
+/// (lab 8's hint). A non-uniform scale would tilt normals under `m` itself; the inverse transpose
+/// keeps them perpendicular to the surface.
+pub fn normal_matrix(m: &glam::Mat4) -> glam::Mat3 {
+    glam::Mat3::from_mat4(*m).inverse().transpose()
+}

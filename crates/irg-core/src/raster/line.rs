@@ -127,8 +127,8 @@ pub fn bresenham_int(p0: IVec2, p1: IVec2, clip: Option<ClipRect>, plot: impl Fn
 /// Xiaolin Wu's antialiased line (lab 1 extra task). For each step along the major axis the ideal
 /// line passes between two fragments of the minor axis; each gets the share of the line closer to
 /// it as `coverage` in `(0, 1]`, so the staircase of Bresenham becomes a soft gradient. Fragment
-/// centres are the integer points; the endpoints get full coverage (no end-gap weighting), and
-/// fragments with zero coverage are not plotted.
+/// centres are the integer points; the endpoint columns are not attenuated (no end-gap weighting),
+/// and fragments with zero coverage are not plotted.
 pub fn wu_line(p0: Vec2, p1: Vec2, clip: Option<ClipRect>, mut plot: impl FnMut(i32, i32, f32)) {
     let steep = (p1.y - p0.y).abs() > (p1.x - p0.x).abs();
     // Work in (major, minor) coordinates so one loop serves all octants.

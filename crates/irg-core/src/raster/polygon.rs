@@ -254,8 +254,9 @@ pub fn classify_point(poly: &[IVec2], p: IVec2) -> Result<PointClass, PolygonErr
 /// exactly those [`classify_point`] calls `Inside` or `OnEdge` for a convex polygon. Rows and
 /// columns outside `clip` are skipped. A concave polygon (extra question 1) is filled wherever,
 /// within its rows, every left edge's line is to the left and every right edge's line to the
-/// right: the intersection of the edges' inner half-planes, i.e. the polygon's kernel (the points
-/// that see all of it), which misses the parts beyond a notch and may be empty.
+/// right: the intersection of the inner half-planes of its non-horizontal edges, within the rows
+/// of its vertices. That is not the polygon itself: it misses the parts beyond a notch, and may be
+/// empty.
 pub fn fill_convex(
     poly: &[IVec2],
     clip: Option<ClipRect>,

@@ -143,7 +143,12 @@ impl FpsControls {
     pub fn turn(&self, target: &mut Transform, dx: f32, dy: f32) {
         // Left/right about the global y axis keeps the horizon level; up/down about the local x.
         target.rotate(Vec3::Y, -dx * self.sensitivity);
+        let before = target.orientation;
         target.rotate_local(Vec3::X, -dy * self.sensitivity);
+        // Past straight up or down the view would flip over and left/right would swap.
+        if target.forward().y.abs() > 0.99 || target.up().y < 0.0 {
+            target.orientation = before;
+        }
     }
 
     /// Moves `target` for the keys held now over `dt` seconds; returns whether it moved.
@@ -186,7 +191,7 @@ mod tests {
             assert!(a.abs_diff_eq(b, 1e-5), "{w}x{h}: {a} vs {b}");
         }
         let [l, r, b, t, ..] = c.frustum_bounds(1800, 900);
-        assert!((r - l) / (t - b) - 2.0 < 1e-6);
+        assert!(((r - l) / (t - b) - 2.0).abs() < 1e-6);
     }
 
     #[test]

@@ -251,7 +251,7 @@ impl Mesh {
     /// Rewrites the vertices with `m` (normals with its inverse transpose) and refreshes the GPU
     /// copy. This is how lab 4's normalisation is applied: once, to the data.
     pub fn apply_transform(&mut self, m: Mat4) {
-        let normal_matrix = Mat3::from_mat4(m).inverse().transpose();
+        let normal_matrix = crate::math::normal_matrix(&m);
         let linear = Mat3::from_mat4(m);
         for p in &mut self.positions {
             *p = m.transform_point3(*p);

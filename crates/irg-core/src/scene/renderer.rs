@@ -1,4 +1,4 @@
-use glam::{Mat3, Mat4};
+use glam::Mat4;
 
 use super::material::Material;
 use super::mesh::Mesh;
@@ -128,10 +128,9 @@ impl Renderer {
             }
             let model = object.transform.model_matrix();
             object.shader.set_mat4("u_model", &model);
-            object.shader.set_mat3(
-                "u_normal_matrix",
-                &Mat3::from_mat4(model).inverse().transpose(),
-            );
+            object
+                .shader
+                .set_mat3("u_normal_matrix", &crate::math::normal_matrix(&model));
             object.material.apply(&object.shader);
             mesh.draw();
             stats.draws += 1;
