@@ -167,5 +167,15 @@ fn bench() -> Result<()> {
         "--nocapture",
         "frame_time",
     ]);
-    run(frames)
+    run(frames)?;
+    let mut instances = cargo();
+    instances.args([
+        "run",
+        "--release",
+        "-p",
+        "vjezba5a",
+        "--example",
+        "instances",
+    ]);
+    run(instances)
 }
