@@ -309,7 +309,7 @@ impl Texture {
             let previous = gl.get_parameter_texture(glow::TEXTURE_BINDING_2D);
             let alignment = gl.get_parameter_i32(glow::UNPACK_ALIGNMENT);
             gl.bind_texture(glow::TEXTURE_2D, Some(raw));
-            if row_len % 4 != 0 {
+            if !row_len.is_multiple_of(4) {
                 gl.pixel_store_i32(glow::UNPACK_ALIGNMENT, 1);
             }
             gl.tex_image_2d(
