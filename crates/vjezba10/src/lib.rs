@@ -103,13 +103,14 @@ impl Vjezba10 {
         }
     }
 
-    /// The shadow maps (one per coloured light; the white one uses the first).
+    /// The shadow maps, one per active light.
     pub fn maps(&self) -> &[ShadowMap] {
         &self.maps
     }
 
+    /// One map per active light: the single white light does not pay for three.
     fn allocate_maps(&mut self, ctx: &Ctx) -> anyhow::Result<()> {
-        self.maps = (0..3)
+        self.maps = (0..self.active_spots().len())
             .map(|_| ShadowMap::new(ctx.gl_rc(), self.resolution))
             .collect::<Result<_, _>>()?;
         Ok(())
@@ -391,11 +392,12 @@ impl Exercise for Vjezba10 {
     }
 
     fn render(&mut self, ctx: &mut Ctx) {
-        if self
-            .maps
-            .first()
-            .is_some_and(|m| m.resolution() != self.resolution)
-        {
+        let stale = self.maps.len() != self.active_spots().len()
+            || self
+                .maps
+                .first()
+                .is_some_and(|m| m.resolution() != self.resolution);
+        if stale {
             if let Err(e) = self.allocate_maps(ctx) {
                 eprintln!("error: {e:#}; keeping the old shadow maps");
                 // The old maps are still there: a failed allocation replaces nothing.

@@ -201,6 +201,18 @@ fn every_key_changes_what_it_should_without_gl_errors() {
     run.script("key r");
     assert_eq!(run.exercise().resolution, 1024);
     assert!(run.exercise().maps().iter().all(|m| m.resolution() == 1024));
+    // One map per active light: the white light alone has one, the three coloured ones three.
+    assert_eq!(
+        run.exercise().maps().len(),
+        run.exercise().active_spots().len()
+    );
+    run.script("key l");
+    assert_eq!(run.exercise().maps().len(), 3);
+    run.script("key l");
+    assert_eq!(
+        run.exercise().maps().len(),
+        run.exercise().active_spots().len()
+    );
     // The light moves while an arrow is held and keeps aiming at its target.
     let before = run.exercise().white[0];
     run.script("down right; frames 10; up right");
