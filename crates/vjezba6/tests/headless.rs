@@ -187,3 +187,68 @@ fn golden_images() {
         assert_eq!(run.gl_errors(), 0);
     }
 }
+
+/// The GPU's decision per face, read exactly: with `face_ids` each kept face lights pixel
+/// (face index, bottom row). Compared with `geometry::front_faces` for eyes all around each body
+/// and for eyes within 1e-3 of the plane of each of its faces (nearly edge-on), where an image of
+/// the outlines could not tell a kept face from a culled one.
+#[test]
+fn gpu_front_face_sets_equal_the_cpus_including_nearly_edge_on_faces() {
+    let Some(mut run) = testing::run::<Vjezba6>(Some(SIZE), "") else {
+        return;
+    };
+    run.run.exercise_mut().face_ids = true;
+    let mut edge_on_checked = 0;
+    for body in 0..2 {
+        let scene = &run.exercise().scene;
+        let m = scene.model_matrix(body);
+        let centre = scene.renderer.objects[body].transform.position;
+        let world: Vec<Vec3> = scene
+            .mesh()
+            .positions()
+            .iter()
+            .map(|p| m.transform_point3(*p))
+            .collect();
+        let indices: Vec<u32> = scene.mesh().indices().to_vec();
+        let mut eyes = eyes(centre);
+        // For every face, an eye 1e-3 in front of its plane and one 1e-3 behind, 4 units away.
+        for t in indices.chunks_exact(3) {
+            let [a, b, c] = [0, 1, 2].map(|k| world[t[k] as usize]);
+            let n = (b - a).cross(c - a).normalize();
+            let along = (b - a).normalize();
+            for side in [1e-3f32, -1e-3] {
+                eyes.push(a + along * 4.0 + (b - a).cross(n).normalize() * 0.3 + n * side);
+            }
+        }
+        for eye in eyes {
+            show_only(&mut run, body, eye);
+            let scene = &run.exercise().scene;
+            let vp = scene.projection_matrix(SIZE) * scene.view_matrix();
+            let faces = front_faces(&world, &indices, eye, vp).unwrap();
+            let gpu: Vec<bool> = (0..faces.scene.len() as u32)
+                .map(|i| run.pixel(i, SIZE.1 - 1) != rgb8(CLEAR))
+                .collect();
+            let expected = if body == 0 {
+                &faces.scene
+            } else {
+                &faces.projected
+            };
+            assert_eq!(&gpu, expected, "body {body}, eye {eye}");
+            let plane_distance = indices
+                .chunks_exact(3)
+                .map(|t| {
+                    let [a, b, c] = [0, 1, 2].map(|k| world[t[k] as usize]);
+                    (b - a).cross(c - a).normalize().dot(eye - a).abs()
+                })
+                .fold(f32::INFINITY, f32::min);
+            if plane_distance < 2e-3 {
+                edge_on_checked += 1;
+            }
+        }
+    }
+    assert!(
+        edge_on_checked >= 24,
+        "{edge_on_checked} nearly edge-on views"
+    );
+    assert_eq!(run.gl_errors(), 0);
+}
