@@ -15,7 +15,12 @@ fn luminance(p: &image::Rgba<u8>) -> f64 {
 /// differs by more than 6 levels: texture detail (seams, rivets) is such a step, smooth Phong
 /// shading changes by a level or two per pixel except at the few silhouette edges.
 fn detail(image: &RgbaImage) -> f64 {
-    let clear = rgb8(CLEAR);
+    detail_on(image, CLEAR)
+}
+
+/// [`detail`] for an image whose background is `clear`.
+fn detail_on(image: &RgbaImage, clear: [f32; 3]) -> f64 {
+    let clear = rgb8(clear);
     let (mut sum, mut n) = (0.0, 0u32);
     for y in 0..image.height() {
         for x in 0..image.width() - 1 {
@@ -53,6 +58,26 @@ fn the_texture_adds_detail_that_flat_phong_lacks() {
         "textured {textured:.3} vs flat {flat:.3}"
     );
     assert_eq!(run.gl_errors(), 0);
+}
+
+/// The comparison, across binaries: vjezba9's textured head shows detail that lab 8's
+/// Phong shading (vjezba8c, the same model without textures) does not.
+#[test]
+fn the_textured_head_shows_detail_vjezba8c_does_not() {
+    let textured = {
+        let Some(run) = testing::run::<Vjezba9>(Some(SIZE), "") else {
+            return;
+        };
+        detail(&run.image)
+    };
+    let Some(run) = testing::run::<vjezba8c::Vjezba8c>(Some(SIZE), "") else {
+        return;
+    };
+    let phong = detail_on(&run.image, vjezba8c::CLEAR);
+    assert!(
+        textured > 2.0 * phong,
+        "vjezba9 {textured:.3} vs vjezba8c {phong:.3}"
+    );
 }
 
 #[test]
