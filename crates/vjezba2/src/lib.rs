@@ -102,7 +102,10 @@ impl Vjezba2 {
         self.say(message);
         if self.print_angles {
             if let Some(angle) = interior_angle_deg(&self.vertices) {
-                println!("interior angle at vertex {}: {angle:.1} degrees", n - 1);
+                self.say(format!(
+                    "interior angle at vertex {}: {angle:.1} degrees",
+                    n - 1
+                ));
             }
         }
     }

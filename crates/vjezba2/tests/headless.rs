@@ -247,3 +247,21 @@ fn golden_image() {
     };
     assert_golden("vjezba2", &run.image, Tolerance::default());
 }
+
+/// Key U: each new vertex prints the interior angle the last three vertices form, at the middle
+/// one (vertices are numbered from 1, as the console messages count them).
+#[test]
+fn key_u_prints_the_interior_angle_of_the_last_three_vertices() {
+    let script = format!(
+        "key u; {}",
+        clicks("click", &[(20, 20), (60, 20), (60, 60)])
+    );
+    let Some(run) = testing::run::<Vjezba2>(Some(SIZE), &script) else {
+        return;
+    };
+    assert_eq!(
+        run.exercise().last_message.as_deref(),
+        Some("interior angle at vertex 2: 90.0 degrees")
+    );
+    assert_eq!(run.gl_errors(), 0);
+}
