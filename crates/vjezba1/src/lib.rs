@@ -6,7 +6,7 @@
 //! are kept in fragment coordinates and the raster is redrawn from them whenever they, a switch or
 //! the window size change.
 
-use irg_core::app::{Control, Ctx, Exercise, Input, Key, MouseButton};
+use irg_core::app::{on_off, toggle, Control, Ctx, Exercise, Input, Key, MouseButton};
 use irg_core::gl::RasterView;
 use irg_core::glam::IVec2;
 use irg_core::raster::{
@@ -151,19 +151,6 @@ impl Vjezba1 {
 }
 
 /// Flips a switch and returns its new value.
-fn toggle(b: &mut bool) -> bool {
-    *b = !*b;
-    *b
-}
-
-fn on_off(b: bool) -> &'static str {
-    if b {
-        "on"
-    } else {
-        "off"
-    }
-}
-
 impl Exercise for Vjezba1 {
     const TITLE: &'static str = "vjezba1: lines on a raster";
     /// The template's 97 x 97 raster of 10-pixel fragments.

@@ -6,7 +6,7 @@
 //! lab's extra tasks. The polygon is kept in fragment coordinates and the raster is redrawn from
 //! it whenever it, a switch or the window size change.
 
-use irg_core::app::{Control, Ctx, Exercise, Input, Key, MouseButton};
+use irg_core::app::{on_off, toggle, Control, Ctx, Exercise, Input, Key, MouseButton};
 use irg_core::gl::RasterView;
 use irg_core::glam::IVec2;
 use irg_core::raster::{
@@ -167,7 +167,7 @@ impl Vjezba2 {
             }
             _ => return false,
         };
-        println!("{name}: {}", if value { "on" } else { "off" });
+        println!("{name}: {}", on_off(value));
         true
     }
 
@@ -243,11 +243,6 @@ impl Vjezba2 {
 }
 
 /// Flips a switch and returns its new value.
-fn toggle(b: &mut bool) -> bool {
-    *b = !*b;
-    *b
-}
-
 impl Exercise for Vjezba2 {
     const TITLE: &'static str = "vjezba2: polygons";
     /// The template's 97 x 97 raster of 10-pixel fragments.

@@ -10,7 +10,7 @@ mod drawing;
 mod gpu;
 mod picker;
 
-use irg_core::app::{Control, Ctx, Exercise, Input, Key, MouseButton};
+use irg_core::app::{on_off, toggle, Control, Ctx, Exercise, Input, Key, MouseButton};
 use irg_core::gl::Shader;
 use irg_core::glam::{Vec2, Vec3, Vec4};
 use irg_core::glow::{self, HasContext};
@@ -95,9 +95,8 @@ impl Vjezba3 {
         );
     }
 
-    fn toggle(flag: &mut bool, what: &str) {
-        *flag = !*flag;
-        println!("{what}: {}", if *flag { "on" } else { "off" });
+    fn switch(flag: &mut bool, what: &str) {
+        println!("{what}: {}", on_off(toggle(flag)));
     }
 
     fn key(&mut self, key: Key) {
@@ -108,16 +107,16 @@ impl Vjezba3 {
             return;
         }
         match key {
-            Key::Char('l') => Self::toggle(
+            Key::Char('l') => Self::switch(
                 &mut self.lines,
                 "thick lines (GL_LINE_STRIP widened to quads)",
             ),
             Key::Char('e') => {
-                Self::toggle(&mut self.rubber_band, "rubber-band triangle");
+                Self::switch(&mut self.rubber_band, "rubber-band triangle");
                 self.pointer_dirty |= self.rubber_band;
             }
-            Key::Char('t') => Self::toggle(&mut self.animate, "vertex colours over time"),
-            Key::Char('f') => Self::toggle(&mut self.frag_coord, "colours by gl_FragCoord"),
+            Key::Char('t') => Self::switch(&mut self.animate, "vertex colours over time"),
+            Key::Char('f') => Self::switch(&mut self.frag_coord, "colours by gl_FragCoord"),
             Key::Char('s') => {
                 self.mode = self.mode.next();
                 println!("drawing with {}", self.mode.describe());

@@ -5,7 +5,7 @@
 use std::marker::PhantomData;
 
 use anyhow::Context as _;
-use irg_core::app::{join_controls, Control, Ctx, Exercise, Input, Key};
+use irg_core::app::{join_controls, on_off, Control, Ctx, Exercise, Input, Key};
 use irg_core::gl::Shader;
 use irg_core::glam::{Mat4, Vec3};
 use irg_core::glow::{self, HasContext};
@@ -225,15 +225,14 @@ impl<M: Method> ShadingDemo<M> {
 
     /// A one-line summary of the switches, printed after each key.
     pub fn status(&self) -> String {
-        let on = |b: bool| if b { "on" } else { "off" };
         format!(
             "z-buffer {}, culling {}, random colours {}, components {:?}, normals {}, toon {}, roughness {:.1}, lights {}, sums {:?}",
-            on(self.z_buffer),
-            on(self.culling),
-            on(self.random_colors),
+            on_off(self.z_buffer),
+            on_off(self.culling),
+            on_off(self.random_colors),
             self.options.components,
             if self.recomputed_normals() { "formula 8.1" } else { "file" },
-            on(self.options.toon),
+            on_off(self.options.toon),
             self.options.roughness,
             self.lights().len(),
             self.options.tone_map,

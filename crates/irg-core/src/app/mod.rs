@@ -59,6 +59,21 @@ pub const fn join_controls<const N: usize>(parts: &[&[Control]]) -> [Control; N]
     out
 }
 
+/// Flips a switch of an exercise (an extra task on a key) and returns its new value.
+pub fn toggle(flag: &mut bool) -> bool {
+    *flag = !*flag;
+    *flag
+}
+
+/// "on" or "off", for the console line a switch prints.
+pub fn on_off(flag: bool) -> &'static str {
+    if flag {
+        "on"
+    } else {
+        "off"
+    }
+}
+
 /// Controls every windowed run has, listed after the exercise's own.
 pub const COMMON_CONTROLS: &[Control] = &[
     Control {
