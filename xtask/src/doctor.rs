@@ -5,11 +5,23 @@ use std::process::Command;
 
 use anyhow::Result;
 
-/// A shared library the project needs at run or build time, and the packages that provide it.
+/// How doctor recognises that a requirement is installed.
+enum Probe {
+    /// Any of these files in the usual library folders (the unversioned `.so` is what a -dev
+    /// package adds, and what the linker needs).
+    Lib(&'static [&'static str]),
+    /// A program on `PATH`.
+    Program(&'static str),
+    /// A header in the system include folder.
+    Header(&'static str),
+}
+
+/// Something the project needs at build or run time, and the packages that provide it. The
+/// package lists are the README's prerequisites lines, word for word (a test holds them equal).
 struct Requirement {
     what: &'static str,
-    /// File names to look for in the usual library folders.
-    files: &'static [&'static str],
+    /// All must pass.
+    probes: &'static [Probe],
     debian: &'static str,
     fedora: &'static str,
     arch: &'static str,
@@ -17,37 +29,74 @@ struct Requirement {
 
 const REQUIREMENTS: &[Requirement] = &[
     Requirement {
-        what: "EGL (headless runs and tests)",
-        files: &["libEGL.so.1"],
-        debian: "libegl1 libegl-mesa0",
-        fedora: "mesa-libEGL",
-        arch: "libglvnd mesa",
+        what: "C and C++ toolchain (rustc links with `cc`; russimp links libstdc++)",
+        probes: &[Probe::Program("cc"), Probe::Program("c++")],
+        debian: "build-essential",
+        fedora: "gcc gcc-c++",
+        arch: "base-devel",
     },
     Requirement {
-        what: "OpenGL driver (Mesa llvmpipe works without a GPU)",
-        files: &["libGL.so.1", "dri/swrast_dri.so"],
-        debian: "libgl1 libgl1-mesa-dri",
-        fedora: "mesa-libGL mesa-dri-drivers",
-        arch: "mesa",
+        what: "pkg-config (openssl-sys finds OpenSSL with it)",
+        probes: &[Probe::Program("pkg-config")],
+        debian: "pkg-config",
+        fedora: "pkgconf-pkg-config",
+        arch: "pkgconf",
+    },
+    Requirement {
+        what: "OpenSSL headers (reqwest in russimp-sys's build script)",
+        probes: &[Probe::Header("openssl/ssl.h")],
+        debian: "libssl-dev",
+        fedora: "openssl-devel",
+        arch: "openssl",
+    },
+    Requirement {
+        what: "zlib (russimp-sys links -lz)",
+        probes: &[Probe::Lib(&["libz.so"])],
+        debian: "zlib1g-dev",
+        fedora: "zlib-devel",
+        arch: "zlib",
     },
     Requirement {
         what: "assimp (model import, russimp links it)",
-        files: &["libassimp.so"],
+        probes: &[Probe::Lib(&["libassimp.so"])],
         debian: "libassimp-dev",
         fedora: "assimp-devel",
         arch: "assimp",
     },
     Requirement {
         what: "libclang (russimp's bindgen at build time)",
-        files: &[
+        probes: &[Probe::Lib(&[
             "libclang.so",
             "libclang-14.so.1",
             "libclang-15.so.1",
             "libclang-16.so.1",
-        ],
+            "libclang-17.so.1",
+            "libclang-18.so.1",
+            "libclang-19.so.1",
+        ])],
         debian: "libclang-dev",
         fedora: "clang-devel",
         arch: "clang",
+    },
+    Requirement {
+        what: "EGL with Mesa's driver (headless runs and tests)",
+        probes: &[
+            Probe::Lib(&["libEGL.so.1"]),
+            Probe::Lib(&["libEGL_mesa.so.0"]),
+        ],
+        debian: "libegl1 libegl-mesa0",
+        fedora: "mesa-libEGL",
+        arch: "libglvnd",
+    },
+    Requirement {
+        what: "OpenGL and Mesa's drivers (llvmpipe works without a GPU)",
+        probes: &[
+            Probe::Lib(&["libGL.so.1"]),
+            Probe::Lib(&["dri/swrast_dri.so"]),
+        ],
+        debian: "libgl1 libgl1-mesa-dri",
+        fedora: "mesa-libGL mesa-dri-drivers",
+        arch: "mesa",
     },
 ];
 
@@ -59,7 +108,7 @@ const LIB_DIRS: &[&str] = &[
     "/usr/local/lib",
 ];
 
-fn found(files: &[&str]) -> bool {
+fn lib_found(files: &[&str]) -> bool {
     let in_dirs = |f: &str| LIB_DIRS.iter().any(|d| Path::new(d).join(f).exists());
     let in_llvm = |f: &str| {
         std::fs::read_dir("/usr/lib")
@@ -70,6 +119,51 @@ fn found(files: &[&str]) -> bool {
             .any(|e| e.path().join("lib").join(f).exists())
     };
     files.iter().any(|f| in_dirs(f) || in_llvm(f))
+}
+
+fn on_path(program: &str) -> bool {
+    std::env::var_os("PATH")
+        .is_some_and(|path| std::env::split_paths(&path).any(|d| d.join(program).is_file()))
+}
+
+impl Probe {
+    fn passes(&self) -> bool {
+        match self {
+            Probe::Lib(files) => lib_found(files),
+            Probe::Program(name) => on_path(name),
+            Probe::Header(name) => ["/usr/include", "/usr/local/include"]
+                .iter()
+                .any(|d| Path::new(d).join(name).is_file()),
+        }
+    }
+}
+
+/// The distribution family from `/etc/os-release` (`ID` and `ID_LIKE`), if it is one we name.
+fn distribution() -> Option<&'static str> {
+    let text = std::fs::read_to_string("/etc/os-release").ok()?;
+    let ids: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("ID=").or_else(|| l.strip_prefix("ID_LIKE=")))
+        .flat_map(|v| v.trim_matches('"').split_whitespace())
+        .collect();
+    ["debian", "ubuntu", "fedora", "rhel", "arch"]
+        .into_iter()
+        .find(|d| ids.contains(d))
+}
+
+/// The install command of each distribution for `missing`, in the README's order.
+fn install_lines(missing: &[&Requirement]) -> [(&'static str, String); 3] {
+    let list = |f: fn(&Requirement) -> &'static str| {
+        missing.iter().map(|r| f(r)).collect::<Vec<_>>().join(" ")
+    };
+    [
+        (
+            "Debian/Ubuntu",
+            format!("sudo apt-get install {}", list(|r| r.debian)),
+        ),
+        ("Fedora", format!("sudo dnf install {}", list(|r| r.fedora))),
+        ("Arch", format!("sudo pacman -S {}", list(|r| r.arch))),
+    ]
 }
 
 pub fn run(root: &Path) -> Result<()> {
@@ -103,23 +197,27 @@ pub fn run(root: &Path) -> Result<()> {
         println!("== System libraries ==");
         let mut missing = Vec::new();
         for r in REQUIREMENTS {
-            let ok = found(r.files);
+            let ok = r.probes.iter().all(Probe::passes);
             println!("  [{}] {}", if ok { "ok" } else { "missing" }, r.what);
             if !ok {
                 missing.push(r);
             }
         }
-        if !missing.is_empty() {
-            let list = |f: fn(&Requirement) -> &'static str| {
-                missing.iter().map(|r| f(r)).collect::<Vec<_>>().join(" ")
+        if missing.is_empty() {
+            println!("  everything the build needs is installed");
+        } else {
+            let family = match distribution() {
+                Some("debian" | "ubuntu") => Some("Debian/Ubuntu"),
+                Some("fedora" | "rhel") => Some("Fedora"),
+                Some("arch") => Some("Arch"),
+                _ => None,
             };
             println!("Install what is missing:");
-            println!(
-                "  Debian/Ubuntu: sudo apt-get install {}",
-                list(|r| r.debian)
-            );
-            println!("  Fedora:        sudo dnf install {}", list(|r| r.fedora));
-            println!("  Arch:          sudo pacman -S {}", list(|r| r.arch));
+            for (name, line) in install_lines(&missing) {
+                if family.is_none_or(|f| f == name) {
+                    println!("  {line}");
+                }
+            }
         }
     }
     println!("== Other systems ==");
@@ -150,5 +248,26 @@ fn window_check(root: &Path) {
             }
         }
         Err(e) => println!("  cannot start {}: {e}", exe.display()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The README's prerequisites lines are what doctor prints when everything is missing, so a
+    /// package added to one and not the other fails here (and `.ci/run` installs the README's).
+    #[test]
+    fn readme_lines_are_the_doctor_lines() {
+        let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md"))
+            .expect("README.md");
+        let all: Vec<&Requirement> = REQUIREMENTS.iter().collect();
+        for (name, line) in install_lines(&all) {
+            let bullet = format!("- **{name}**: `{line}`");
+            assert!(
+                readme.lines().any(|l| l == bullet),
+                "README.md lacks the line\n{bullet}"
+            );
+        }
     }
 }
