@@ -166,36 +166,13 @@ fn install_lines(missing: &[&Requirement]) -> [(&'static str, String); 3] {
     ]
 }
 
+/// Checks the system first (doctor itself builds without any of it, so it can say what is
+/// missing), then builds the smallest program and reports the OpenGL it gets, headless and in a
+/// window.
 pub fn run(root: &Path) -> Result<()> {
-    println!("== OpenGL, headless (EGL) ==");
-    match irg_core::app::describe_headless() {
-        Ok(info) => {
-            println!(
-                "  version   {}\n  renderer  {}\n  GLSL      {}",
-                info.version, info.renderer, info.glsl
-            );
-            println!(
-                "  3.3 core: {}",
-                if info.meets_requirement() {
-                    "yes"
-                } else {
-                    "NO"
-                }
-            );
-        }
-        Err(e) => println!("  not available: {e}"),
-    }
-    println!("== OpenGL, in a window ==");
-    let display =
-        std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some();
-    if !display && !cfg!(any(target_os = "windows", target_os = "macos")) {
-        println!("  no display (DISPLAY / WAYLAND_DISPLAY unset): windowed runs need one, or `xvfb-run -a`");
-    } else {
-        window_check(root);
-    }
+    let mut missing = Vec::new();
     if cfg!(target_os = "linux") {
-        println!("== System libraries ==");
-        let mut missing = Vec::new();
+        println!("== System packages ==");
         for r in REQUIREMENTS {
             let ok = r.probes.iter().all(Probe::passes);
             println!("  [{}] {}", if ok { "ok" } else { "missing" }, r.what);
@@ -218,33 +195,57 @@ pub fn run(root: &Path) -> Result<()> {
                     println!("  {line}");
                 }
             }
+            println!("then run `cargo xtask doctor` again for the OpenGL checks.");
         }
+    } else {
+        println!("== Other systems ==");
+        println!("  macOS:   OpenGL 3.3 core comes with the OS; russimp's `prebuilt` feature brings assimp");
+        println!("  Windows: install the GPU vendor's driver for OpenGL 3.3; russimp's `prebuilt` feature brings assimp");
     }
-    println!("== Other systems ==");
-    println!("  macOS:   brew install assimp (or build with russimp's `prebuilt` feature, the default there); OpenGL 3.3 core comes with the OS");
-    println!("  Windows: russimp's `prebuilt` feature downloads assimp; install the GPU vendor's driver for OpenGL 3.3");
+    if !missing.is_empty() {
+        return Ok(());
+    }
+    println!("== Building primjer-opengl (the smallest program) ==");
+    let built = Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()))
+        .current_dir(root)
+        .args(["build", "-q", "-p", "primjer-opengl"])
+        .status();
+    if !built.is_ok_and(|s| s.success()) {
+        println!("  the build failed (above): the OpenGL checks need it");
+        return Ok(());
+    }
+    let exe = crate::target_dir(root)
+        .join("debug")
+        .join(format!("primjer-opengl{}", std::env::consts::EXE_SUFFIX));
+    println!("== OpenGL, headless (EGL) ==");
+    gl_check(&exe, &["--headless", "--frames", "1"]);
+    println!("== OpenGL, in a window ==");
+    let display =
+        std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some();
+    if !display && !cfg!(any(target_os = "windows", target_os = "macos")) {
+        println!("  no display (DISPLAY / WAYLAND_DISPLAY unset): windowed runs need one, or `xvfb-run -a`");
+    } else {
+        gl_check(&exe, &["--frames", "1"]);
+    }
     Ok(())
 }
 
-/// Opens the smallest exercise in a window for one frame and reports what the runtime logged.
-fn window_check(root: &Path) {
-    let exe = root
-        .join("target/debug")
-        .join(format!("primjer-opengl{}", std::env::consts::EXE_SUFFIX));
-    if !exe.exists() {
-        println!("  build it first: cargo build -p primjer-opengl");
-        return;
-    }
-    let output = Command::new(&exe)
-        .args(["--frames", "1"])
+/// Runs the smallest exercise for one frame and reports the OpenGL line the runtime logged, or
+/// the runtime's own one-sentence reason why there is none.
+fn gl_check(exe: &Path, args: &[&str]) {
+    let output = Command::new(exe)
+        .args(args)
         .env("RUST_LOG", "irg_core=info")
         .output();
     match output {
         Ok(out) => {
             let text = String::from_utf8_lossy(&out.stderr);
             match text.lines().find(|l| l.contains("OpenGL ")) {
-                Some(line) if out.status.success() => println!("  {}", line.trim()),
-                _ => println!("  failed ({}):\n{text}", out.status),
+                Some(line) if out.status.success() => {
+                    let at = line.find("OpenGL ").unwrap_or(0);
+                    println!("  {} (3.3 core: yes)", line[at..].trim());
+                }
+                _ => println!("  not available ({}):\n{text}", out.status),
             }
         }
         Err(e) => println!("  cannot start {}: {e}", exe.display()),

@@ -25,8 +25,6 @@ pub const HEADLESS_DT: f32 = 1.0 / 60.0;
 pub struct HeadlessGl {
     /// The glow context.
     pub gl: glow::Context,
-    /// Version, renderer and GLSL version.
-    pub info: GlInfo,
     context: PossiblyCurrentContext,
     _display: Display,
 }
@@ -93,9 +91,9 @@ impl HeadlessGl {
                 info.version, info.renderer
             ));
         }
+        log::info!("OpenGL {} on {}", info.version, info.renderer);
         Ok(HeadlessGl {
             gl,
-            info,
             context,
             _display: display,
         })
@@ -287,9 +285,4 @@ pub(crate) fn run_to_end<E: Exercise>(options: RunOptions) -> anyhow::Result<()>
         log::warn!("{errors} OpenGL error(s) during the run (RUST_LOG=debug shows them)");
     }
     Ok(())
-}
-
-/// Prints what the headless context offers (`cargo xtask doctor`).
-pub fn describe_headless() -> Result<GlInfo, StartError> {
-    HeadlessGl::new().map(|h| h.info)
 }

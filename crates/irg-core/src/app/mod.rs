@@ -17,7 +17,7 @@ use std::process::ExitCode;
 pub use cli::{parse_size, Args};
 pub use ctx::Ctx;
 pub use fps::FpsCounter;
-pub use headless::{describe_headless, HeadlessRun, HEADLESS_DT};
+pub use headless::{HeadlessRun, HEADLESS_DT};
 pub use input::{Input, Key, MouseButton};
 pub use script::{parse_script, ScriptError, Step};
 
