@@ -26,15 +26,31 @@ pub fn triangles(indices: &[u32]) -> impl Iterator<Item = [u32; 3]> + '_ {
 /// Where a point lands in the image (pixel centres at integer + 0.5 from the top-left corner,
 /// as `glViewport` over the whole drawable places them); `None` behind the eye.
 pub fn to_image(mvp: Mat4, p: Vec3, size: (u32, u32)) -> Option<Vec2> {
+    to_viewport(mvp, p, [0, 0, size.0, size.1], size)
+}
+
+/// Where a point lands in an image of `size` drawn through the GL viewport `(x, y, w, h)`
+/// (origin bottom-left, as `glViewport` takes it); `None` behind the eye.
+pub fn to_viewport(mvp: Mat4, p: Vec3, viewport: [u32; 4], size: (u32, u32)) -> Option<Vec2> {
     let clip = mvp * p.extend(1.0);
     if clip.w <= 1e-6 {
         return None;
     }
-    let ndc = clip.truncate() / clip.w;
-    Some(Vec2::new(
-        (ndc.x + 1.0) * 0.5 * size.0 as f32,
-        (1.0 - ndc.y) * 0.5 * size.1 as f32,
+    Some(ndc_to_viewport(
+        clip.truncate().truncate() / clip.w,
+        viewport,
+        size,
     ))
+}
+
+/// A point of normalised device coordinates in an image of `size` (rows from the top) drawn
+/// through the GL viewport `(x, y, w, h)`.
+pub fn ndc_to_viewport(ndc: Vec2, [x, y, w, h]: [u32; 4], size: (u32, u32)) -> Vec2 {
+    let top = size.1 as f32 - (y + h) as f32;
+    Vec2::new(
+        x as f32 + (ndc.x + 1.0) * 0.5 * w as f32,
+        top + (1.0 - ndc.y) * 0.5 * h as f32,
+    )
 }
 
 /// The edges projected into the image; edges with an end behind the eye are left out.
@@ -42,17 +58,45 @@ pub fn project_edges(
     positions: &[Vec3],
     edges: &[(u32, u32)],
     mvp: Mat4,
+    viewport: [u32; 4],
     size: (u32, u32),
 ) -> Vec<[Vec2; 2]> {
     edges
         .iter()
         .filter_map(|&(i, j)| {
             Some([
-                to_image(mvp, positions[i as usize], size)?,
-                to_image(mvp, positions[j as usize], size)?,
+                to_viewport(mvp, positions[i as usize], viewport, size)?,
+                to_viewport(mvp, positions[j as usize], viewport, size)?,
             ])
         })
         .collect()
+}
+
+/// The part of segment `[a, b]` inside the axis-aligned rectangle `[min, max]` (what a viewport's
+/// clipping leaves of it), by clipping the parameter range against each side.
+pub fn clip_segment([a, b]: [Vec2; 2], min: Vec2, max: Vec2) -> Option<[Vec2; 2]> {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0f32, 1.0f32);
+    for (p, q) in [
+        (-d.x, a.x - min.x),
+        (d.x, max.x - a.x),
+        (-d.y, a.y - min.y),
+        (d.y, max.y - a.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    (t0 <= t1).then(|| [a + d * t0, a + d * t1])
 }
 
 /// Distance from `p` to the segment `[a, b]`.
@@ -181,7 +225,7 @@ pub fn coverage(image: &Picture, segment: [Vec2; 2], background: [u8; 4]) -> f32
 }
 
 /// The projected triangle edges of every visible object of `scene`, drawn with `view` and
-/// `projection` into a drawable of `size`.
+/// `projection` into a drawable of `size`, through the scene's viewport.
 pub fn scene_segments(
     scene: &Lab5Scene,
     view: Mat4,
@@ -190,6 +234,11 @@ pub fn scene_segments(
 ) -> Vec<[Vec2; 2]> {
     let mesh = scene.mesh();
     let edges = unique_edges(triangles(mesh.indices()));
+    let viewport = scene.viewport(size);
+    let (min, max) = (
+        ndc_to_viewport(Vec2::new(-1.0, 1.0), viewport, size),
+        ndc_to_viewport(Vec2::new(1.0, -1.0), viewport, size),
+    );
     (0..scene.renderer.objects.len())
         .filter(|&i| scene.renderer.objects[i].visible)
         .flat_map(|i| {
@@ -197,9 +246,11 @@ pub fn scene_segments(
                 mesh.positions(),
                 &edges,
                 projection * view * scene.model_matrix(i),
+                viewport,
                 size,
             )
         })
+        .filter_map(|segment| clip_segment(segment, min, max))
         .collect()
 }
 

@@ -146,6 +146,7 @@ impl<V: Variant> Exercise for Lab5<V> {
             // Wireframes, as lab 5.2 says: rasterise the triangles' edges only.
             gl.polygon_mode(glow::FRONT_AND_BACK, glow::LINE);
         }
+        self.scene.apply_viewport(gl, ctx.size());
         let (view, projection) = self.view_projection(ctx.size());
         let drop_z = self.drop_z;
         self.scene

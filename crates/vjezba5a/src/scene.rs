@@ -9,7 +9,7 @@ use anyhow::Context as _;
 use irg_core::app::{Control, Ctx, Input, Key};
 use irg_core::gl::Shader;
 use irg_core::glam::{Mat4, Vec3};
-use irg_core::glow;
+use irg_core::glow::{self, HasContext};
 use irg_core::math;
 use irg_core::scene::{
     Camera, FpsControls, Lines, Material, Mesh, MeshId, Object, Renderer, Transform,
@@ -26,6 +26,9 @@ pub enum MatrixSource {
     /// `math::look_at`, `math::frustum`, `translate3d * rotate3d * scale3d` (lab 5.2.2).
     Own,
 }
+
+/// `(l, r, b, t, n, f)` of the manual's `frustum(-0.5, 0.5, -0.5, 0.5, 1, 100)` (lab 5.2.2).
+pub const MANUAL_FRUSTUM: [f32; 6] = [-0.5, 0.5, -0.5, 0.5, 1.0, 100.0];
 
 /// One placed copy of the model: where it is and the colour of its wires.
 #[derive(Debug, Clone)]
@@ -46,7 +49,7 @@ pub const SCENE_KEYS: &[Control] = &[
     },
     Control {
         keys: "R",
-        action: "reset the camera to the check of figure 5.2c (eye (3,4,1), centre 0, up y)",
+        action: "reset the camera; the manual's check of figure 5.2c on/off: exactly lookAt((3,4,1), 0, y) and frustum(-0.5, 0.5, -0.5, 0.5, 1, 100) in the largest centred square",
     },
     Control {
         keys: "H",
@@ -88,6 +91,9 @@ pub struct Lab5Scene {
     pub show_axes: bool,
     /// Local axes of each object drawn.
     pub show_local_axes: bool,
+    /// Key R: the manual's exact matrices of figure 5.2c in a square viewport, while the camera
+    /// stays where R put it (see [`Lab5Scene::manual_check`]).
+    pub manual_check_on: bool,
     model: MeshId,
     head: Option<MeshId>,
     showing_head: bool,
@@ -132,6 +138,7 @@ impl Lab5Scene {
             matrices,
             show_axes: false,
             show_local_axes: false,
+            manual_check_on: false,
             model,
             head: None,
             showing_head: false,
@@ -216,7 +223,12 @@ impl Lab5Scene {
                     self.selected = Selection::Object(i);
                 }
             }
-            Key::Char('r') => self.camera = Camera::default(),
+            Key::Char('r') => {
+                // From the check R goes back to the window-filling view; from anywhere else
+                // (steered away included) it goes to the check.
+                self.manual_check_on = !self.manual_check();
+                self.camera = Camera::default();
+            }
             Key::Char('h') => self.toggle_head(ctx),
             Key::Char('x') => self.show_axes = !self.show_axes,
             Key::Char('l') => self.show_local_axes = !self.show_local_axes,
@@ -232,8 +244,40 @@ impl Lab5Scene {
         controls.update(ctx, dt, self.target_mut());
     }
 
+    /// Whether the manual's check of figure 5.2c is shown: switched on by R and the camera not
+    /// steered since (steering it returns to the window-filling view).
+    pub fn manual_check(&self) -> bool {
+        self.manual_check_on && self.camera == Camera::default()
+    }
+
+    /// The viewport `(x, y, width, height)` (GL's, from the bottom-left) for a drawable of `size`:
+    /// all of it, or in the manual's check the largest centred square, because the manual's view
+    /// volume is square (±0.5 both ways) and would be stretched by any other shape.
+    pub fn viewport(&self, size: (u32, u32)) -> [u32; 4] {
+        if !self.manual_check() {
+            return [0, 0, size.0, size.1];
+        }
+        let side = size.0.min(size.1);
+        [(size.0 - side) / 2, (size.1 - side) / 2, side, side]
+    }
+
+    /// Sets [`Lab5Scene::viewport`] on the context.
+    pub fn apply_viewport(&self, gl: &glow::Context, size: (u32, u32)) {
+        let [x, y, w, h] = self.viewport(size).map(|v| v as i32);
+        // SAFETY: a plain state call on the current context.
+        unsafe { gl.viewport(x, y, w, h) };
+    }
+
     /// The view matrix of the camera, by the chosen builder.
     pub fn view_matrix(&self) -> Mat4 {
+        if self.manual_check() {
+            // The manual's call, literally (lab 5.2.2, first step).
+            let (eye, centre, up) = (Vec3::new(3.0, 4.0, 1.0), Vec3::ZERO, Vec3::Y);
+            return match self.matrices {
+                MatrixSource::Glam => Mat4::look_at_rh(eye, centre, up),
+                MatrixSource::Own => math::look_at(eye, centre, up),
+            };
+        }
         let t = &self.camera.transform;
         // The camera looks along its local -z with its local +y up; both builders get the same
         // eye, centre and view-up, so the two programs see the same picture.
@@ -246,7 +290,15 @@ impl Lab5Scene {
 
     /// The projection for a drawable of `size`: the view volume ±0.5 high at near 1 (figure
     /// 5.2c), its width following the aspect ratio so a resize never stretches the picture.
+    /// In the manual's check it is the manual's frustum itself, whatever the size.
     pub fn projection_matrix(&self, size: (u32, u32)) -> Mat4 {
+        if self.manual_check() {
+            let [l, r, b, t, n, f] = MANUAL_FRUSTUM;
+            return match self.matrices {
+                MatrixSource::Glam => Mat4::frustum_rh_gl(l, r, b, t, n, f),
+                MatrixSource::Own => math::frustum(l, r, b, t, n, f).unwrap_or(Mat4::ZERO),
+            };
+        }
         match self.matrices {
             MatrixSource::Glam => self.camera.perspective_matrix(size.0, size.1),
             // The bounds are valid for any size (the camera clamps it to >= 1), so an error here

@@ -85,6 +85,124 @@ fn keys_move_and_the_mouse_turns_frame_rate_independently() {
     assert_eq!(run.gl_errors(), 0);
 }
 
+/// The table of chapter 5.2.3, key by key: each key alone moves along one axis of the camera's own
+/// (local) frame at the start, in the manual's direction; the mouse turns up/down about the local x
+/// axis (right stays) and left/right about the world y axis (the height of the view direction and
+/// the level right axis stay).
+#[test]
+fn each_key_moves_along_the_manuals_local_axis() {
+    let Some(mut run) = testing::run::<Vjezba5a>(Some(SIZE), "") else {
+        return;
+    };
+    let start = Camera::default().transform;
+    let step = run.exercise().scene.controls.speed * 0.5;
+    // (key, expected motion in the start frame: right, up, back = local +x, +y, +z)
+    let table = [
+        ('w', Vec3::new(0.0, 0.0, -1.0)),
+        ('s', Vec3::new(0.0, 0.0, 1.0)),
+        ('a', Vec3::new(-1.0, 0.0, 0.0)),
+        ('d', Vec3::new(1.0, 0.0, 0.0)),
+        ('e', Vec3::new(0.0, -1.0, 0.0)),
+        ('q', Vec3::new(0.0, 1.0, 0.0)),
+    ];
+    for (key, expected) in table {
+        run.script(&format!("key r; down {key}; frames 30; up {key}"));
+        let delta = run.exercise().scene.camera.transform.position - start.position;
+        let local = Vec3::new(
+            delta.dot(start.right()),
+            delta.dot(start.up()),
+            delta.dot(-start.forward()),
+        );
+        assert!(
+            (local - expected * step).length() < 1e-4,
+            "key {key}: moved {local} in the local frame, the manual says {}",
+            expected * step
+        );
+    }
+
+    run.script("key r; key tab; mouse 0 40");
+    let t = run.exercise().scene.camera.transform;
+    assert!(
+        (t.right() - start.right()).length() < 1e-5,
+        "up/down must turn about local x"
+    );
+    assert!(
+        t.forward().dot(start.forward()) < 1.0 - 1e-4,
+        "up/down turned nothing"
+    );
+    run.script("key r; mouse 40 0");
+    let t = run.exercise().scene.camera.transform;
+    assert!(
+        (t.forward().y - start.forward().y).abs() < 1e-5,
+        "left/right must turn about world y"
+    );
+    assert!(t.right().y.abs() < 1e-5);
+    assert!(
+        t.forward().dot(start.forward()) < 1.0 - 1e-4,
+        "left/right turned nothing"
+    );
+}
+
+/// Key R in the default 900x600 window: the manual's frustum(-0.5, 0.5, -0.5, 0.5, 1, 100) and
+/// lookAt((3,4,1), 0, y), drawn into the largest centred square (600x600 at x = 150). The cube's
+/// eight corners land where the x and y of the manual's table (lab 5.2.2, second step) put them.
+#[test]
+fn key_r_draws_the_manuals_figure_5_2c_in_a_square() {
+    let Some(run) = testing::run::<Vjezba5a>(None, "key r") else {
+        return;
+    };
+    let size = run.image.dimensions();
+    assert_eq!(size, (900, 600));
+    let scene = &run.exercise().scene;
+    assert!(scene.manual_check());
+    assert_eq!(scene.viewport(size), [150, 0, 600, 600]);
+    let table = [
+        (0.190, 0.112),
+        (-0.403, -0.040),
+        (0.461, -0.407),
+        (-0.248, -0.632),
+        (0.645, 0.063),
+        (-0.358, -0.211),
+        (0.248, 0.632),
+        (-0.537, 0.474),
+    ];
+    let picture = Picture::new(size.0, size.1, run.image.as_raw());
+    for (x, y) in table {
+        // Through the viewport by hand: x from 150 over 600 pixels, y from the top over 600.
+        let p = irg_core::glam::Vec2::new(150.0 + (x + 1.0) * 300.0, (1.0 - y) * 300.0);
+        assert!(
+            wire_near(&picture, p, 1, rgb8(CLEAR)),
+            "no cube corner drawn at the manual's ({x}, {y}) = pixel {p}"
+        );
+    }
+    // Nothing outside the square.
+    for y in 0..size.1 {
+        for x in (0..150).chain(750..900) {
+            assert!(
+                !vjezba5a::check::is_wire(&picture, x, y, rgb8(CLEAR)),
+                "drawn outside the square at ({x}, {y})"
+            );
+        }
+    }
+    check_picture(&run).unwrap();
+}
+
+/// Steering the camera leaves the check for the window-filling view; R again turns it off too.
+#[test]
+fn the_manual_check_ends_when_the_camera_moves() {
+    let Some(mut run) = testing::run::<Vjezba5a>(None, "key r; down w; frames 2; up w") else {
+        return;
+    };
+    assert!(!run.exercise().scene.manual_check());
+    assert_eq!(run.exercise().scene.viewport((900, 600)), [0, 0, 900, 600]);
+    run.script("key r");
+    assert!(run.exercise().scene.manual_check());
+    run.script("key r");
+    assert!(!run.exercise().scene.manual_check());
+    assert_eq!(run.exercise().scene.camera, Camera::default());
+    check_picture(&run).unwrap();
+}
+
 #[test]
 fn objects_can_be_steered_and_the_camera_reset() {
     let Some(mut run) = testing::run::<Vjezba5a>(Some(SIZE), "key 2; down d; frames 30; up d")

@@ -150,12 +150,14 @@ impl Exercise for Vjezba6 {
                 gl.polygon_mode(glow::FRONT_AND_BACK, glow::LINE);
             }
         }
+        self.scene.apply_viewport(gl, ctx.size());
         let view = self.scene.view_matrix();
         let projection = self.scene.projection_matrix(ctx.size());
         let eye = self.scene.camera.transform.position;
         let cull = self.culling == Culling::Shaders;
         let face_ids = self.face_ids;
-        let target_size = Vec2::new(ctx.size().0 as f32, ctx.size().1 as f32);
+        let [_, _, w, h] = self.scene.viewport(ctx.size());
+        let target_size = Vec2::new(w as f32, h as f32);
         self.scene.draw_objects(&view, &projection, |s| {
             s.set_vec3("u_eye", eye);
             s.set_bool("u_cull", cull);

@@ -69,8 +69,8 @@ fn expected(run: &TestRun<Vjezba6>, body: usize) -> Expected {
         .filter(|e| !front_edges.contains(e))
         .collect();
     Expected {
-        front: project_edges(&world, &front_edges, vp, SIZE),
-        back_only: project_edges(&world, &back_edges, vp, SIZE),
+        front: project_edges(&world, &front_edges, vp, [0, 0, SIZE.0, SIZE.1], SIZE),
+        back_only: project_edges(&world, &back_edges, vp, [0, 0, SIZE.0, SIZE.1], SIZE),
     }
 }
 

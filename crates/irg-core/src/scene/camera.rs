@@ -69,7 +69,7 @@ impl Camera {
 
 /// The camera controls of chapter 5.2.3, usable on any [`Transform`] (the camera or a selected
 /// object): mouse up/down turns about the local x axis, left/right about the global y axis; `w`/`s`
-/// move along -/+ local z, `a`/`d` along -/+ local x, `e`/`q` along +/- local y.
+/// move along -/+ local z, `a`/`d` along -/+ local x, `e`/`q` along -/+ local y (manual, 5.2.3).
 ///
 /// Speeds are per second and per pixel, so steering does not depend on the frame rate. The mouse
 /// steers only while captured (Tab or the middle button toggles capture), so the user can always get
@@ -107,7 +107,7 @@ impl FpsControls {
         },
         crate::app::Control {
             keys: "E/Q",
-            action: "move up/down (local +y/-y)",
+            action: "move down/up (local -y/+y)",
         },
         crate::app::Control {
             keys: "Tab / middle click",
@@ -157,7 +157,7 @@ impl FpsControls {
             ctx.is_key_down(Key::Char(plus)) as i32 as f32
                 - ctx.is_key_down(Key::Char(minus)) as i32 as f32
         };
-        let local = Vec3::new(axis('d', 'a'), axis('e', 'q'), axis('s', 'w'));
+        let local = Vec3::new(axis('d', 'a'), axis('q', 'e'), axis('s', 'w'));
         if local == Vec3::ZERO {
             return false;
         }
