@@ -57,6 +57,28 @@ pub struct Vjezba2 {
     pub last_message: Option<String>,
 }
 
+/// Which edge a new vertex `p` would fold back onto, if it does: `p` on the line of the last
+/// edge but behind its end, or the closing edge from `p` to the first vertex running back along
+/// the first edge. Such a vertex is neither convex nor concave, only a zero-width spike, and once
+/// accepted every later vertex would look concave (the user would be stuck); so it is refused
+/// with its own message, also when K allows concave polygons.
+fn folds_back(poly: &[IVec2], p: IVec2) -> Option<&'static str> {
+    let folds = |a: IVec2, b: IVec2, c: IVec2| {
+        let (u, v) = ((b - a).as_i64vec2(), (c - b).as_i64vec2());
+        u.perp_dot(v) == 0 && u.dot(v) < 0
+    };
+    // While every vertex is on one line the closing edge always runs back; that polygon is only
+    // degenerate (the fill says so), and the first vertex off the line decides.
+    let collinear = poly
+        .iter()
+        .all(|&q| (q - poly[0]).perp_dot(p - poly[0]) == 0);
+    match poly {
+        [.., a, b] if folds(*a, *b, p) => Some("the last edge"),
+        [first, second, ..] if !collinear && folds(p, *first, *second) => Some("the first edge"),
+        _ => None,
+    }
+}
+
 impl Vjezba2 {
     /// The view that shows the raster (its upload counter is what tests look at).
     pub fn view(&self) -> &RasterView {
@@ -80,6 +102,13 @@ impl Vjezba2 {
         if self.vertices.contains(&p) {
             self.say(format!(
                 "({}, {}) is already a vertex; click another fragment",
+                p.x, p.y
+            ));
+            return;
+        }
+        if let Some(edge) = folds_back(&self.vertices, p) {
+            self.say(format!(
+                "vertex ({}, {}) would fold the polygon back onto itself (it lies on the line of {edge}, going back); not added: click off that line",
                 p.x, p.y
             ));
             return;
@@ -210,6 +239,9 @@ impl Vjezba2 {
             Phase::Filled => {
                 let raster = &mut self.raster;
                 let shade = self.shade_by_vertex;
+                // E colours every fragment of the raster (manual, lab 2 extras), the polygon's
+                // too: at full brightness inside, so the polygon still stands out of the field.
+                let edge_field = self.edge_distance_field;
                 // Validated when the phase changed; a failure here would only leave it unfilled.
                 let _ = fill_convex(vertices, Some(raster.bounds()), |y, l, d| {
                     if shade {
@@ -218,6 +250,13 @@ impl Vjezba2 {
                             Color::ramp(
                                 distance_to_nearest_vertex(vertices, p).unwrap_or(0.0)
                                     / vertex_scale,
+                            )
+                        });
+                    } else if edge_field {
+                        raster.fill_span_with(y, l, d, |x, y| {
+                            let p = IVec2::new(x, y).as_vec2();
+                            Color::ramp(
+                                distance_to_nearest_edge(vertices, p).unwrap_or(0.0) / edge_scale,
                             )
                         });
                     } else {

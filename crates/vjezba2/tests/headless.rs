@@ -190,36 +190,195 @@ fn degenerate_input_gets_a_message() {
     assert_eq!(run.gl_errors(), 0);
 }
 
+/// A vertex that folds the boundary back (collinear, going back) is refused with its own message,
+/// and the user can go on: the folded start of the issue, (0,0), (10,0), (5,0), and a fold onto
+/// the closing edge.
 #[test]
-fn extras_and_clear() {
-    let script = clicks("click", &QUAD) + &clicks("rclick", &[(0, 0), (50, 46)]) + "key v";
+fn a_folding_vertex_gets_its_own_message_and_the_user_goes_on() {
+    let script = clicks("click", &[(0, 0), (10, 0), (5, 0)]);
+    let Some(mut run) = testing::run::<Vjezba2>(Some(SIZE), &script) else {
+        return;
+    };
+    let message = |run: &TestRun<Vjezba2>| run.exercise().last_message.clone().unwrap_or_default();
+    assert_eq!(run.exercise().vertices, polygon(&[(0, 0), (10, 0)]));
+    assert!(message(&run).contains("fold"), "{}", message(&run));
+    assert!(!message(&run).contains("concave"), "{}", message(&run));
+    run.script(&clicks("click", &[(5, 8)]));
+    assert_eq!(run.exercise().vertices.len(), 3, "{}", message(&run));
+
+    // After (20,20), (30,20), (25,28), a vertex at (35,20) would close back along the first edge.
+    run.script(
+        &(String::from("key x; ") + &clicks("click", &[(20, 20), (30, 20), (25, 28), (35, 20)])),
+    );
+    assert_eq!(run.exercise().vertices.len(), 3);
+    assert!(message(&run).contains("first edge"), "{}", message(&run));
+    // With K the fold is still refused, and a real concave vertex is taken.
+    run.script(&(String::from("key k; ") + &clicks("click", &[(35, 20), (25, 22)])));
+    assert_eq!(run.exercise().vertices.len(), 4, "{}", message(&run));
+}
+
+fn rect(xs: std::ops::RangeInclusive<i32>, ys: std::ops::RangeInclusive<i32>) -> Fragments {
+    xs.flat_map(|x| ys.clone().map(move |y| (x, y))).collect()
+}
+
+/// Extra questions 2.2.1 (1) and (2) on an L: the fill skips horizontal edges, so it is bounded by
+/// the vertical edges x = 10 and x = 35 over all rows 10..=60 (the L's upright bar, worked out by
+/// hand here, not by the fill), which is neither the polygon (the foot x > 35 is empty) nor its
+/// kernel (the corner square); the point test uses every edge and calls inside the kernel only.
+#[test]
+fn the_fill_and_the_point_test_of_a_concave_l() {
+    let l_shape = [(10, 10), (60, 10), (60, 35), (35, 35), (35, 60), (10, 60)];
+    let script =
+        String::from("key k; ") + &clicks("click", &l_shape) + &clicks("rclick", &[(0, 0)]);
+    let Some(mut run) = testing::run::<Vjezba2>(Some(SIZE), &script) else {
+        return;
+    };
+    assert_eq!(run.exercise().phase, Phase::Filled);
+    let upright = rect(10..=35, 10..=60);
+    let kernel = rect(10..=35, 10..=35);
+    let foot = rect(36..=60, 10..=35);
+    // (0, 0) was the first right click; it only filled.
+    let filled = fragments_of(&run, FILL_COLOR);
+    assert_eq!(filled, upright, "the fill of the L is its upright bar");
+    assert_ne!(filled, kernel);
+    assert!(filled.is_disjoint(&foot));
+
+    // The point test: green in the kernel, red in the upright bar above it (filled, yet
+    // "outside") and in the foot (part of the polygon, yet "outside").
+    run.script(&clicks("rclick", &[(20, 20), (20, 50), (50, 20)]));
+    assert_eq!(fragment(&run, (20, 20)), INSIDE_COLOR);
+    assert_eq!(fragment(&run, (20, 50)), OUTSIDE_COLOR);
+    assert_eq!(fragment(&run, (50, 20)), OUTSIDE_COLOR);
+    let poly = polygon(&l_shape);
+    let called_in: Fragments = all_fragments()
+        .filter(|&(x, y)| classify_point(&poly, IVec2::new(x, y)) != Ok(PointClass::Outside))
+        .collect();
+    assert_eq!(called_in, kernel);
+}
+
+/// Distance from `p` to segment `ab`, by cases (beyond an end: to that end; else the height of
+/// the triangle over the base) rather than the clamped projection the program uses.
+fn segment_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
+    let (abx, aby) = (b.0 - a.0, b.1 - a.1);
+    let (apx, apy) = (p.0 - a.0, p.1 - a.1);
+    let (bpx, bpy) = (p.0 - b.0, p.1 - b.1);
+    if apx * abx + apy * aby <= 0.0 {
+        apx.hypot(apy)
+    } else if bpx * abx + bpy * aby >= 0.0 {
+        bpx.hypot(bpy)
+    } else {
+        (abx * apy - aby * apx).abs() / abx.hypot(aby)
+    }
+}
+
+fn edge_distance(points: &[(i32, i32)], (x, y): (i32, i32)) -> f32 {
+    let f = |(x, y): (i32, i32)| (f64::from(x), f64::from(y));
+    (0..points.len())
+        .map(|i| segment_distance(f((x, y)), f(points[i]), f(points[(i + 1) % points.len()])))
+        .fold(f64::INFINITY, f64::min) as f32
+}
+
+fn vertex_distance(points: &[(i32, i32)], (x, y): (i32, i32)) -> f32 {
+    points
+        .iter()
+        .map(|&(vx, vy)| f64::from(vx - x).hypot(f64::from(vy - y)))
+        .fold(f64::INFINITY, f64::min) as f32
+}
+
+fn assert_near(got: Color, want: Color, at: (i32, i32), what: &str) {
+    let close = got
+        .to_array()
+        .iter()
+        .zip(want.to_array())
+        .all(|(a, b)| a.abs_diff(b) <= 2);
+    assert!(close, "{what} at {at:?}: {got:?}, expected {want:?}");
+}
+
+/// V: every fragment of the fill is coloured by its distance to the nearest vertex, which the
+/// test computes itself (the colour scale is half the raster's side, as the README says).
+#[test]
+fn key_v_colours_the_interior_by_the_distance_to_the_nearest_vertex() {
+    let script = clicks("click", &QUAD) + &clicks("rclick", &[(0, 0)]) + "key v";
     let Some(mut run) = testing::run::<Vjezba2>(Some(SIZE), &script) else {
         return;
     };
     assert!(run.exercise().shade_by_vertex);
-    // Shaded by distance to the nearest vertex: many colours inside, none of them the flat fill.
+    let scale = N as f32 / 2.0;
     let inside = inside_or_on(&QUAD);
-    let shades: BTreeSet<[u8; 4]> = inside
-        .iter()
-        .map(|&p| fragment(&run, p).to_array())
-        .collect();
-    assert!(shades.len() > 20, "{} shades", shades.len());
-    assert!(fragments_of(&run, FILL_COLOR).len() < 10);
-    assert_eq!(fragment(&run, (50, 46)), INSIDE_COLOR);
+    for &p in inside.iter().step_by(7) {
+        let want = Color::ramp(vertex_distance(&QUAD, p) / scale);
+        assert_near(fragment(&run, p), want, p, "V inside");
+    }
+    // Outside the polygon nothing changes: V off gives the same background, and the flat fill.
+    let outside = |run: &TestRun<Vjezba2>| -> Vec<Color> {
+        all_fragments()
+            .filter(|p| !inside.contains(p))
+            .map(|p| fragment(run, p))
+            .collect()
+    };
+    let with_v = outside(&run);
+    run.script("key v");
+    assert!(outside(&run) == with_v, "V colours only the interior");
+    assert_eq!(fragments_of(&run, FILL_COLOR), inside);
+}
 
-    // The whole raster by distance to the nearest edge: the background outside varies too.
-    run.script("key v; key e; key u");
-    assert!(run.exercise().edge_distance_field && run.exercise().print_angles);
-    let outside: BTreeSet<[u8; 4]> = all_fragments()
-        .filter(|p| !inside.contains(p))
-        .map(|p| fragment(&run, p).to_array())
-        .collect();
-    assert!(outside.len() > 20, "{} shades outside", outside.len());
+/// E: every fragment of the raster, the filled polygon included, is coloured by its distance to
+/// the nearest edge (dimmed outside the polygon, full inside), computed here independently.
+#[test]
+fn key_e_colours_every_fragment_by_the_distance_to_the_nearest_edge() {
+    let script = clicks("click", &QUAD) + &clicks("rclick", &[(0, 0), (50, 46)]) + "key e";
+    let Some(mut run) = testing::run::<Vjezba2>(Some(SIZE), &script) else {
+        return;
+    };
+    assert!(run.exercise().edge_distance_field);
+    let scale = N as f32 / 4.0;
+    let inside = inside_or_on(&QUAD);
+    for p in all_fragments().step_by(11).filter(|&p| p != (50, 46)) {
+        let field = Color::ramp(edge_distance(&QUAD, p) / scale);
+        let want = if inside.contains(&p) {
+            field
+        } else {
+            Color::BLACK.lerp(field, 0.6)
+        };
+        assert_near(fragment(&run, p), want, p, "E");
+    }
     assert_eq!(
-        fragments_of(&run, FILL_COLOR),
-        inside.iter().copied().filter(|&p| p != (50, 46)).collect()
+        fragment(&run, (50, 46)),
+        INSIDE_COLOR,
+        "tested points stay on top"
     );
 
+    // While defining, the field is there too.
+    run.script(&(String::from("key x; ") + &clicks("click", &QUAD[..3])));
+    let mut edges = Fragments::new();
+    for i in 0..3 {
+        let (a, b) = (IVec2::from(QUAD[i]), IVec2::from(QUAD[(i + 1) % 3]));
+        bresenham_int(a, b, None, |x, y| {
+            edges.insert((x, y));
+        });
+    }
+    for p in all_fragments().step_by(13) {
+        if !edges.contains(&p) {
+            let field = Color::ramp(edge_distance(&QUAD[..3], p) / scale);
+            assert_near(
+                fragment(&run, p),
+                Color::BLACK.lerp(field, 0.6),
+                p,
+                "E defining",
+            );
+        }
+    }
+}
+
+#[test]
+fn extras_and_clear() {
+    let script =
+        clicks("click", &QUAD) + &clicks("rclick", &[(0, 0), (50, 46)]) + "key v; key e; key u";
+    let Some(mut run) = testing::run::<Vjezba2>(Some(SIZE), &script) else {
+        return;
+    };
+    let ex = run.exercise();
+    assert!(ex.shade_by_vertex && ex.edge_distance_field && ex.print_angles);
     run.script("key x");
     let ex = run.exercise();
     assert!(ex.vertices.is_empty() && ex.tested.is_empty() && ex.phase == Phase::Defining);

@@ -563,7 +563,9 @@ mod tests {
     #[test]
     fn concave_fill_is_the_half_plane_intersection_and_does_not_panic() {
         let l_shape = pts(&[(0, 0), (10, 0), (10, 5), (5, 5), (5, 10), (0, 10)]);
-        // Only the vertical edges x = 0 and x = 5 bound the rows 0..=10: the notch is filled too.
+        // Horizontal edges are skipped, so only the vertical edges x = 0 and x = 5 bound the rows
+        // 0..=10: the upright bar is filled, above the inner step y = 5 too, and the foot
+        // (x > 5) is not. That is not the kernel (x, y in 0..=5).
         let expected: BTreeSet<_> = (0..=10)
             .flat_map(|y| (0..=5).map(move |x| (x, y)))
             .collect();
