@@ -126,7 +126,10 @@ impl Ctx {
         self.headless
     }
 
-    /// Seconds since the start (advanced by the fixed step in headless runs).
+    /// Seconds since the program started (what lab 3's `u_time` is): wall-clock seconds in a
+    /// window, so a stall or a dragged window does not hold it back (unlike the `dt` that
+    /// `update` gets, which is clamped to 0.1 s); headless, the frames so far times the fixed step
+    /// [`HEADLESS_DT`](crate::app::HEADLESS_DT), so runs and screenshots are reproducible.
     pub fn time(&self) -> f32 {
         self.time
     }
@@ -194,6 +197,10 @@ impl Ctx {
 
     pub(crate) fn advance_time(&mut self, dt: f32) {
         self.time += dt;
+    }
+
+    pub(crate) fn set_time(&mut self, seconds: f32) {
+        self.time = seconds;
     }
 
     pub(crate) fn set_size(&mut self, size: (u32, u32)) {

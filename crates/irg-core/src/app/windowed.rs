@@ -62,6 +62,8 @@ struct App<E: Exercise> {
     wait_frames: u32,
     frames_left: Option<u32>,
     fps: FpsCounter,
+    /// When the program started: [`Ctx::time`] counts from here.
+    started: Instant,
     last_frame: Instant,
     next_frame: Instant,
     minimized: bool,
@@ -90,6 +92,7 @@ pub(crate) fn run<E: Exercise>(options: RunOptions) -> anyhow::Result<()> {
         result: Ok(()),
         wait_frames: 0,
         fps: FpsCounter::new(),
+        started: Instant::now(),
         last_frame: Instant::now(),
         next_frame: Instant::now(),
         minimized: false,
@@ -266,7 +269,7 @@ impl<E: Exercise> App<E> {
         // Real time, clamped so a stall (a dragged window, a breakpoint) does not fling the camera.
         let dt = start.duration_since(self.last_frame).as_secs_f32().min(0.1);
         self.last_frame = start;
-        live.ctx.advance_time(dt);
+        live.ctx.set_time(start.duration_since(self.started).as_secs_f32());
         live.exercise.update(&mut live.ctx, dt);
         live.ctx.begin_frame();
         live.exercise.render(&mut live.ctx);
