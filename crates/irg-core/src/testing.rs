@@ -116,13 +116,15 @@ pub fn run_with_model<E: Exercise>(
 pub struct Tolerance {
     /// Largest per-channel difference that still counts as equal.
     pub channel: u8,
-    /// Fraction of pixels (0..1) allowed to differ by more than `channel`.
+    /// Fraction (0..1) of the reference's drawn pixels, those not of its background colour, that
+    /// may go unmatched (see [`compare`]).
     pub budget: f64,
 }
 
 impl Default for Tolerance {
-    /// Rasterisers differ in rounding at triangle edges; 8/255 and 0.5 % of the pixels absorbs
-    /// that and still catches any real change of what is drawn.
+    /// Rasterisers differ in rounding by a pixel at edges and by a few levels in colour; the
+    /// one-pixel neighbourhood and 8/255 absorb that, and 0.5 % of what is drawn still catches a
+    /// missing 1-pixel line in a sparse wireframe (test `golden_comparison_sees_what_is_drawn`).
     fn default() -> Self {
         Tolerance {
             channel: 8,
@@ -136,9 +138,10 @@ pub fn golden_dir() -> PathBuf {
     crate::assets::workspace_root().join("tests").join("golden")
 }
 
-/// Compares `image` with `tests/golden/<name>.png`. On a mismatch writes `<name>-actual.png` and
-/// `<name>-diff.png` beside it and panics with the numbers. `IRG_BLESS=1` (what `cargo xtask bless`
-/// sets) rewrites the reference instead, except under CI, where blessing is refused.
+/// Compares `image` with `tests/golden/<name>.png` by [`compare`]. On a mismatch writes
+/// `<name>-actual.png` and `<name>-diff.png` beside it and panics with the numbers. `IRG_BLESS=1`
+/// (what `cargo xtask bless` sets) rewrites the reference instead, except under CI, where
+/// blessing is refused.
 pub fn assert_golden(name: &str, image: &RgbaImage, tolerance: Tolerance) {
     let dir = golden_dir();
     let reference = dir.join(format!("{name}.png"));
@@ -178,7 +181,51 @@ pub fn assert_golden(name: &str, image: &RgbaImage, tolerance: Tolerance) {
     }
 }
 
-/// Compares two images under a tolerance; `Err` says how they differ.
+fn close(a: &Rgba<u8>, b: &Rgba<u8>, channel: u8) -> bool {
+    a.0.iter()
+        .zip(b.0.iter())
+        .all(|(x, y)| x.abs_diff(*y) <= channel)
+}
+
+/// Pixels of `from` that have no pixel within `channel` in the 3x3 neighbourhood of the same
+/// place in `to`.
+fn unmatched(from: &RgbaImage, to: &RgbaImage, channel: u8) -> usize {
+    let (w, h) = from.dimensions();
+    let mut count = 0;
+    for (x, y, p) in from.enumerate_pixels() {
+        if close(p, to.get_pixel(x, y), channel) {
+            continue;
+        }
+        let found = (y.saturating_sub(1)..=(y + 1).min(h - 1)).any(|ny| {
+            (x.saturating_sub(1)..=(x + 1).min(w - 1))
+                .any(|nx| close(p, to.get_pixel(nx, ny), channel))
+        });
+        count += usize::from(!found);
+    }
+    count
+}
+
+/// The reference's background: its most frequent colour.
+fn background(image: &RgbaImage) -> Rgba<u8> {
+    let mut counts = std::collections::HashMap::new();
+    for p in image.pixels() {
+        *counts.entry(p.0).or_insert(0usize) += 1;
+    }
+    Rgba(
+        counts
+            .into_iter()
+            .max_by_key(|&(c, n)| (n, c))
+            .map_or([0; 4], |(c, _)| c),
+    )
+}
+
+/// Compares a picture with its reference so that what rasterisers legitimately differ in passes
+/// and missing or extra content fails. A pixel counts as matched when a pixel within one pixel of
+/// it in the other image is within `tolerance.channel` in every channel; this is counted both ways
+/// (reference pixels missing from the picture, picture pixels absent from the reference), and the
+/// unmatched ones may be at most `tolerance.budget` of the reference's drawn pixels (those not of
+/// its background colour), not of the frame, so a thin line in a sparse picture still counts.
+/// `Err` says how they differ.
 pub fn compare(
     expected: &RgbaImage,
     actual: &RgbaImage,
@@ -191,24 +238,91 @@ pub fn compare(
             expected.dimensions()
         ));
     }
-    let differing = expected
+    if expected.width() == 0 || expected.height() == 0 {
+        return Ok(());
+    }
+    let missing = unmatched(expected, actual, tolerance.channel);
+    let extra = unmatched(actual, expected, tolerance.channel);
+    let bg = background(expected);
+    let drawn = expected
         .pixels()
-        .zip(actual.pixels())
-        .filter(|(a, b)| {
-            a.0.iter()
-                .zip(b.0.iter())
-                .any(|(x, y)| x.abs_diff(*y) > tolerance.channel)
-        })
+        .filter(|p| !close(p, &bg, tolerance.channel))
         .count();
-    let total = (expected.width() * expected.height()).max(1) as f64;
-    if differing as f64 / total > tolerance.budget {
+    let allowed = (tolerance.budget * drawn as f64).floor() as usize;
+    if missing + extra > allowed {
         return Err(format!(
-            "{differing} of {total} pixels differ by more than {} (budget {:.2} %)",
+            "{missing} reference pixels have no match within one pixel of the picture and {extra} picture pixels none in the reference (channel tolerance {}); the budget is {:.2} % of the reference's {drawn} drawn pixels = {allowed}",
             tolerance.channel,
             tolerance.budget * 100.0
         ));
     }
     Ok(())
+}
+
+/// `image` moved by `(dx, dy)` pixels, the uncovered border filled from the nearest edge pixel
+/// (what a rasteriser that rounds differently by one pixel would produce): for checking that a
+/// comparison lets that pass.
+pub fn shifted(image: &RgbaImage, dx: i32, dy: i32) -> RgbaImage {
+    let (w, h) = image.dimensions();
+    RgbaImage::from_fn(w, h, |x, y| {
+        let sx = (x as i32 - dx).clamp(0, w as i32 - 1) as u32;
+        let sy = (y as i32 - dy).clamp(0, h as i32 - 1) as u32;
+        *image.get_pixel(sx, sy)
+    })
+}
+
+/// `image` with every colour channel moved by a deterministic pseudo-random amount in
+/// `-amplitude..=amplitude` (driver rounding), alpha kept.
+pub fn with_noise(image: &RgbaImage, amplitude: u8) -> RgbaImage {
+    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    let mut out = image.clone();
+    for p in out.pixels_mut() {
+        for c in &mut p.0[..3] {
+            // xorshift64: reproducible without a dependency.
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let span = 2 * i32::from(amplitude) + 1;
+            let delta = (state % span as u64) as i32 - i32::from(amplitude);
+            *c = (i32::from(*c) + delta).clamp(0, 255) as u8;
+        }
+    }
+    out
+}
+
+/// Checks [`compare`] against a picture and a copy with one thin feature erased (`erase` says
+/// which pixels; they get the background colour): the copy must fail, the picture shifted by one
+/// pixel or with +-8/255 noise must pass. Used by the labs on their sparse golden pictures.
+pub fn assert_comparison_sees(
+    image: &RgbaImage,
+    tolerance: Tolerance,
+    erase: impl Fn(u32, u32, [u8; 4]) -> bool,
+) {
+    let bg = background(image);
+    let mut erased = image.clone();
+    let mut count = 0;
+    for (x, y, p) in erased.enumerate_pixels_mut() {
+        if erase(x, y, p.0) {
+            *p = bg;
+            count += 1;
+        }
+    }
+    assert!(
+        count > 0,
+        "nothing was erased: the test would prove nothing"
+    );
+    assert!(
+        compare(image, &erased, tolerance).is_err(),
+        "erasing {count} pixels of a line went unnoticed"
+    );
+    for (dx, dy) in [(1, 0), (0, 1), (-1, -1)] {
+        if let Err(e) = compare(image, &shifted(image, dx, dy), tolerance) {
+            panic!("a shift by ({dx}, {dy}) must pass: {e}");
+        }
+    }
+    if let Err(e) = compare(image, &with_noise(image, 8), tolerance) {
+        panic!("+-8/255 noise must pass: {e}");
+    }
 }
 
 fn diff_image(a: &RgbaImage, b: &RgbaImage) -> RgbaImage {
@@ -310,22 +424,40 @@ mod tests {
     use super::*;
 
     #[test]
-    fn comparison_respects_tolerance_and_budget() {
-        let a = RgbaImage::from_pixel(10, 10, Rgba([100, 100, 100, 255]));
+    fn comparison_matches_within_a_pixel_and_counts_against_drawn_pixels() {
+        // A grey frame with one 1-pixel line of 20 pixels: 20 drawn pixels.
+        let bg = Rgba([100, 100, 100, 255]);
+        let line = Rgba([200, 60, 60, 255]);
+        let mut a = RgbaImage::from_pixel(30, 10, bg);
+        (5..25).for_each(|x| a.put_pixel(x, 5, line));
         let mut b = a.clone();
-        b.put_pixel(0, 0, Rgba([105, 100, 100, 255]));
-        assert!(compare(&a, &b, Tolerance::default()).is_ok());
-        b.put_pixel(1, 0, Rgba([200, 100, 100, 255]));
-        assert!(compare(&a, &b, Tolerance::default()).is_err());
-        assert!(compare(
-            &a,
-            &b,
-            Tolerance {
-                channel: 8,
-                budget: 0.02
-            }
-        )
-        .is_ok());
+        b.put_pixel(6, 5, Rgba([205, 60, 60, 255]));
+        assert!(
+            compare(&a, &b, Tolerance::default()).is_ok(),
+            "within the channel tolerance"
+        );
+        assert!(
+            compare(&a, &shifted(&a, 1, 1), Tolerance::default()).is_ok(),
+            "a pixel off"
+        );
+        assert!(
+            compare(&a, &shifted(&a, 2, 0), Tolerance::default()).is_err(),
+            "two pixels off"
+        );
+        let blank = RgbaImage::from_pixel(30, 10, bg);
+        let err = compare(&a, &blank, Tolerance::default()).unwrap_err();
+        assert!(
+            err.contains("20 reference pixels") && err.contains("20 drawn"),
+            "{err}"
+        );
+        // Extra content counts too.
+        assert!(compare(&blank, &a, Tolerance::default()).is_err());
+        // The budget is a fraction of the drawn pixels, not of the frame's 300.
+        let loose = Tolerance {
+            channel: 8,
+            budget: 1.0,
+        };
+        assert!(compare(&a, &blank, loose).is_ok());
         let c = RgbaImage::new(5, 5);
         assert!(compare(&a, &c, Tolerance::default())
             .unwrap_err()

@@ -127,12 +127,24 @@ fn key_t_tiles_with_square_viewports() {
 
 #[test]
 fn golden_image() {
-    for (name, script) in [("primjer-opengl", ""), ("primjer-opengl-tiled", "key t")] {
-        let Some(run) = testing::run::<PrimjerOpenGl>(Some(SIZE), script) else {
-            return;
-        };
-        assert_golden(name, &run.image, Tolerance::default());
-    }
+    let Some(run) = testing::run::<PrimjerOpenGl>(Some(SIZE), "") else {
+        return;
+    };
+    assert_golden("primjer-opengl", &run.image, Tolerance::default());
+    drop(run);
+    // At 900x600 the square tiling of five panels is the 2 x 3 grid itself, so key T is pictured
+    // at 1200x300, where the tiling is one row of five and the grid is not.
+    let wide = (1200, 300);
+    let Some(mut run) = testing::run::<PrimjerOpenGl>(Some(wide), "") else {
+        return;
+    };
+    let grid = run.image.clone();
+    run.script("key t");
+    assert!(
+        testing::compare(&grid, &run.image, Tolerance::default()).is_err(),
+        "the tiling must differ from the grid at {wide:?}"
+    );
+    assert_golden("primjer-opengl-tiled", &run.image, Tolerance::default());
 }
 
 /// `cargo xtask bench` (or `cargo test --release -p primjer-opengl -- --ignored frame_time`).

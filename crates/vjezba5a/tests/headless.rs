@@ -256,6 +256,27 @@ fn head_and_axes_on_keys() {
     assert_eq!(run.gl_errors(), 0);
 }
 
+/// The golden comparison sees a thin line: the global x axis beyond the local axes (x from 1.6
+/// to 2.5), erased from the golden picture, fails it; the picture shifted by a pixel or with
+/// noise passes.
+#[test]
+fn golden_comparison_sees_the_x_axis() {
+    let Some(run) = testing::run::<Vjezba5a>(Some((900, 600)), "key x; key l") else {
+        return;
+    };
+    let size = (900, 600);
+    let (view, projection) = run.exercise().view_projection(size);
+    let end = |x: f32| to_image(projection * view, Vec3::new(x, 0.0, 0.0), size).unwrap();
+    let axis = [end(1.6), end(2.5)];
+    let golden = image::open(testing::golden_dir().join("vjezba5a.png"))
+        .unwrap()
+        .to_rgba8();
+    testing::assert_comparison_sees(&golden, Tolerance::default(), |x, y, p| {
+        let centre = irg_core::glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+        vjezba5a::check::segment_distance(centre, axis) < 1.5 && p[0] > 120 && p[1] < 90
+    });
+}
+
 #[test]
 fn golden_images() {
     for (name, script) in [("vjezba5a", "key x; key l"), ("vjezba5a-head", "key h")] {

@@ -7,7 +7,8 @@ use irg_core::glam::{Vec2, Vec3};
 use irg_core::scene::Camera;
 use irg_core::testing::{self, assert_golden, compare, rgb8, TestRun, Tolerance};
 use vjezba5a::check::{
-    compare_wires, distance_to_segments, project_edges, triangles, unique_edges, wire_near, Picture,
+    compare_wires, coverage, distance_to_segments, project_edges, triangles, unique_edges,
+    wire_near, Picture,
 };
 use vjezba5a::CLEAR;
 use vjezba6::{Culling, Vjezba6};
@@ -171,6 +172,45 @@ fn opengl_culling_draws_the_same_edges() {
         assert_eq!(run.exercise().culling, Culling::Shaders);
     }
     assert_eq!(run.gl_errors(), 0);
+}
+
+/// The golden comparison sees one edge: the longest drawn edge of the golden picture, erased
+/// where no other edge runs within 2.5 pixels, fails it; a one-pixel shift or noise passes.
+#[test]
+fn golden_comparison_sees_one_edge() {
+    let size = (900, 600);
+    let Some(run) = testing::run::<Vjezba6>(Some(size), "") else {
+        return;
+    };
+    let golden = image::open(testing::golden_dir().join("vjezba6.png"))
+        .unwrap()
+        .to_rgba8();
+    let scene = &run.exercise().scene;
+    let vp = scene.projection_matrix(size) * scene.view_matrix();
+    let edges = unique_edges(triangles(scene.mesh().indices()));
+    let picture = Picture::new(size.0, size.1, golden.as_raw());
+    let drawn: Vec<[Vec2; 2]> = (0..scene.renderer.objects.len())
+        .flat_map(|i| {
+            project_edges(
+                scene.mesh().positions(),
+                &edges,
+                vp * scene.model_matrix(i),
+                [0, 0, size.0, size.1],
+                size,
+            )
+        })
+        .filter(|s| coverage(&picture, *s, rgb8(CLEAR)) > 0.9)
+        .collect();
+    let longest = *drawn
+        .iter()
+        .max_by(|a, b| a[0].distance(a[1]).total_cmp(&b[0].distance(b[1])))
+        .unwrap();
+    let others: Vec<[Vec2; 2]> = drawn.iter().copied().filter(|s| *s != longest).collect();
+    testing::assert_comparison_sees(&golden, Tolerance::default(), |x, y, _| {
+        let c = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+        vjezba5a::check::segment_distance(c, longest) < 1.5
+            && distance_to_segments(c, &others) > 2.5
+    });
 }
 
 #[test]

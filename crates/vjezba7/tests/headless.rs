@@ -354,6 +354,18 @@ fn n_point_curve_passes_through_every_point() {
     assert_eq!(run.gl_errors(), 0);
 }
 
+/// The golden comparison sees the interpolating curve: erased from the golden picture, it fails
+/// the comparison; a one-pixel shift or noise passes.
+#[test]
+fn golden_comparison_sees_the_curve() {
+    let golden = image::open(testing::golden_dir().join("vjezba7.png"))
+        .unwrap()
+        .to_rgba8();
+    testing::assert_comparison_sees(&golden, Tolerance::default(), |_, _, p| {
+        near(p, rgb8(INTERPOLATING), 6)
+    });
+}
+
 #[test]
 fn golden_images() {
     let flight = format!("{FOUR_POINTS}; key space; frames 90");

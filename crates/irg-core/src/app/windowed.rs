@@ -269,7 +269,8 @@ impl<E: Exercise> App<E> {
         // Real time, clamped so a stall (a dragged window, a breakpoint) does not fling the camera.
         let dt = start.duration_since(self.last_frame).as_secs_f32().min(0.1);
         self.last_frame = start;
-        live.ctx.set_time(start.duration_since(self.started).as_secs_f32());
+        live.ctx
+            .set_time(start.duration_since(self.started).as_secs_f32());
         live.exercise.update(&mut live.ctx, dt);
         live.ctx.begin_frame();
         live.exercise.render(&mut live.ctx);
