@@ -23,6 +23,33 @@ pub const PENDING_COLOR: Color = Color::WHITE;
 /// One segment, endpoints in fragment coordinates (origin bottom-left), in click order.
 pub type Segment = (IVec2, IVec2);
 
+/// Which line algorithm lights a segment's fragments.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LineAlgorithm {
+    /// Bresenham with the float decision `yf` of the lab's text (the default).
+    Float,
+    /// Bresenham with the integer decision `e` scaled by `2 dx` (key I).
+    Integer,
+    /// Xiaolin Wu's antialiased line (key A).
+    Wu,
+}
+
+/// How one segment is drawn: what the line algorithm gets. Drawing goes through this, so it is
+/// what the picture shows, and tests can tell the switches apart by it as well as by pixels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LinePlan {
+    /// The endpoints handed to the line algorithm: the clicked ones, or with Cohen-Sutherland
+    /// the clipped ones.
+    pub from: IVec2,
+    /// See `from`.
+    pub to: IVec2,
+    /// The algorithm.
+    pub algorithm: LineAlgorithm,
+    /// The region the algorithm tests each fragment against (per-fragment discarding); `None`
+    /// without `odsijecanje`, or when Cohen-Sutherland already clipped the endpoints.
+    pub discard: Option<ClipRect>,
+}
+
 /// The lab 1 exercise: its segments, the clipping switch and the extras' switches.
 pub struct Vjezba1 {
     view: RasterView,
@@ -71,42 +98,65 @@ impl Vjezba1 {
             }
         }
         for i in 0..self.segments.len() {
-            let (p0, p1) = self.segments[i];
-            self.draw_segment(p0, p1, clip);
+            self.draw_segment(self.segments[i]);
         }
         if let Some(p) = self.pending {
             self.raster.set_pixel(p.x, p.y, PENDING_COLOR);
         }
     }
 
-    fn draw_segment(&mut self, p0: IVec2, p1: IVec2, clip: Option<ClipRect>) {
+    /// How segment `(p0, p1)` is drawn under the current switches; `None` when Cohen-Sutherland
+    /// rejects it (nothing of it is inside the region).
+    pub fn plan(&self, (p0, p1): Segment) -> Option<LinePlan> {
+        let algorithm = if self.antialiased {
+            LineAlgorithm::Wu
+        } else if self.integer {
+            LineAlgorithm::Integer
+        } else {
+            LineAlgorithm::Float
+        };
+        let clip = self.clip_rect();
+        // With Cohen-Sutherland the endpoints are moved into the region first and nothing is left
+        // to discard; otherwise the line algorithm tests every fragment against the region.
+        let (from, to, discard) = match clip {
+            Some(r) if self.cohen_sutherland => {
+                let (a, b) = r.cohen_sutherland(p0, p1)?;
+                (a, b, None)
+            }
+            _ => (p0, p1, clip),
+        };
+        Some(LinePlan {
+            from,
+            to,
+            algorithm,
+            discard,
+        })
+    }
+
+    fn draw_segment(&mut self, segment: Segment) {
         let color = if self.color_by_length {
-            // The longest segment that fits (the raster's diagonal) is red.
+            // The longest segment that fits (the raster's diagonal) is red; the length is the
+            // clicked segment's, clipped or not.
             let diagonal = (self.raster.width() as f32).hypot(self.raster.height() as f32);
-            length_color(p0, p1, diagonal)
+            length_color(segment.0, segment.1, diagonal)
         } else {
             LINE_COLOR
         };
-        // With Cohen-Sutherland the endpoints are moved into the region first and nothing is left
-        // to discard; otherwise the line algorithm tests every fragment against the region.
-        let (p0, p1, discard) = match clip {
-            Some(r) if self.cohen_sutherland => match r.cohen_sutherland(p0, p1) {
-                Some((a, b)) => (a, b, None),
-                None => return,
-            },
-            _ => (p0, p1, clip),
+        let Some(plan) = self.plan(segment) else {
+            return;
         };
         let raster = &mut self.raster;
         let mut plot = |x, y| {
             raster.set_pixel(x, y, color);
         };
-        if self.antialiased {
-            self.raster
-                .draw_line_aa(p0.as_vec2(), p1.as_vec2(), color, discard);
-        } else if self.integer {
-            bresenham_int(p0, p1, discard, &mut plot);
-        } else {
-            bresenham_float(p0, p1, discard, &mut plot);
+        let (p0, p1) = (plan.from, plan.to);
+        match plan.algorithm {
+            LineAlgorithm::Wu => {
+                self.raster
+                    .draw_line_aa(p0.as_vec2(), p1.as_vec2(), color, plan.discard)
+            }
+            LineAlgorithm::Integer => bresenham_int(p0, p1, plan.discard, &mut plot),
+            LineAlgorithm::Float => bresenham_float(p0, p1, plan.discard, &mut plot),
         }
     }
 
@@ -150,7 +200,6 @@ impl Vjezba1 {
     }
 }
 
-/// Flips a switch and returns its new value.
 impl Exercise for Vjezba1 {
     const TITLE: &'static str = "vjezba1: lines on a raster";
     /// The template's 97 x 97 raster of 10-pixel fragments.

@@ -7,7 +7,7 @@ use irg_core::gl::fragment_centre_in_window;
 use irg_core::glam::IVec2;
 use irg_core::raster::{bresenham_float, length_color, ClipRect, Color, DEFAULT_FRAGMENT_PX};
 use irg_core::testing::{self, assert_golden, TestRun, Tolerance};
-use vjezba1::{Vjezba1, BORDER_COLOR, LINE_COLOR, PENDING_COLOR};
+use vjezba1::{LineAlgorithm, LinePlan, Vjezba1, BORDER_COLOR, LINE_COLOR, PENDING_COLOR};
 
 const SIZE: (u32, u32) = (970, 970);
 /// The raster of the default window: 97 x 97 fragments.
@@ -130,6 +130,134 @@ fn clipping_draws_the_green_border_and_nothing_blue_outside() {
     assert_eq!(fragments_of(&run, LINE_COLOR, RASTER), expected_lines(None));
     assert!(fragments_of(&run, BORDER_COLOR, RASTER).is_empty());
     assert_eq!(run.gl_errors(), 0);
+}
+
+/// Liang-Barsky clipping (another algorithm than the program's Cohen-Sutherland) of a segment
+/// against the rectangle of fragment centres, endpoints rounded to fragments.
+fn liang_barsky(a: (i32, i32), b: (i32, i32), r: ClipRect) -> Option<((i32, i32), (i32, i32))> {
+    let (x0, y0) = (f64::from(a.0), f64::from(a.1));
+    let (dx, dy) = (f64::from(b.0) - x0, f64::from(b.1) - y0);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, x0 - f64::from(r.xmin)),
+        (dx, f64::from(r.xmax) - x0),
+        (-dy, y0 - f64::from(r.ymin)),
+        (dy, f64::from(r.ymax) - y0),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else if p < 0.0 {
+            t0 = t0.max(q / p);
+        } else {
+            t1 = t1.min(q / p);
+        }
+    }
+    let at = |t: f64| ((x0 + t * dx).round() as i32, (y0 + t * dy).round() as i32);
+    (t0 <= t1).then(|| (at(t0), at(t1)))
+}
+
+/// From the centre into each of the eight regions around the sub-region (every side and
+/// corner), across it side to side and corner to corner, and one segment in a corner region
+/// that misses it.
+const CLIP_CASES: [Clicks; 13] = [
+    ((48, 48), (5, 50)),
+    ((48, 48), (92, 45)),
+    ((48, 48), (50, 3)),
+    ((48, 48), (44, 93)),
+    ((48, 48), (3, 3)),
+    ((48, 48), (94, 6)),
+    ((48, 48), (2, 90)),
+    ((48, 48), (95, 94)),
+    ((5, 30), (90, 61)),
+    ((30, 2), (61, 95)),
+    ((90, 10), (8, 85)),
+    ((10, 12), (85, 88)),
+    ((2, 80), (20, 95)),
+];
+
+/// Key C: with `odsijecanje` on, each segment's endpoints are clipped to the sub-region before
+/// the line is drawn (they match an independent Liang-Barsky clipping), nothing is left to
+/// discard, and the blue fragments are exactly the lines between the clipped endpoints. Without
+/// C, the clicked endpoints go to the line algorithm with the region to discard against.
+#[test]
+fn key_c_clips_the_endpoints_with_cohen_sutherland() {
+    let script = segment_script(&CLIP_CASES) + &click_at("rclick", (1, 1), SIZE.1);
+    let Some(mut run) = testing::run::<Vjezba1>(Some(SIZE), &script) else {
+        return;
+    };
+    let region = ClipRect::new(24, 24, 71, 71);
+    let plan = |run: &TestRun<Vjezba1>, (a, b): Clicks| {
+        run.exercise().plan((IVec2::from(a), IVec2::from(b)))
+    };
+    let mut discarded = Fragments::new();
+    for &(a, b) in &CLIP_CASES {
+        assert_eq!(
+            plan(&run, (a, b)),
+            Some(LinePlan {
+                from: IVec2::from(a),
+                to: IVec2::from(b),
+                algorithm: LineAlgorithm::Float,
+                discard: Some(region),
+            })
+        );
+        discarded.extend(bresenham(a, b, Some(region)));
+    }
+    assert_eq!(fragments_of(&run, LINE_COLOR, RASTER), discarded);
+
+    run.script("key c");
+    let mut clipped = Fragments::new();
+    for &(a, b) in &CLIP_CASES {
+        let expected = liang_barsky(a, b, region);
+        let got = plan(&run, (a, b));
+        assert_eq!(
+            got.map(|p| ((p.from.x, p.from.y), (p.to.x, p.to.y))),
+            expected,
+            "segment {a:?}-{b:?}"
+        );
+        if let Some(p) = got {
+            assert_eq!(
+                p.discard, None,
+                "clipped endpoints leave nothing to discard"
+            );
+            assert!(region.contains(p.from.x, p.from.y) && region.contains(p.to.x, p.to.y));
+            clipped.extend(bresenham((p.from.x, p.from.y), (p.to.x, p.to.y), None));
+        }
+    }
+    assert_eq!(liang_barsky((2, 80), (20, 95), region), None);
+    assert_eq!(fragments_of(&run, LINE_COLOR, RASTER), clipped);
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Key I: the integer Bresenham draws (the plan says so, with or without clipping) and lights
+/// the same fragments as the float one; A's Wu line takes over while on.
+#[test]
+fn key_i_switches_to_the_integer_bresenham() {
+    let Some(mut run) = testing::run::<Vjezba1>(Some(SIZE), &segment_script(&CLIP_CASES)) else {
+        return;
+    };
+    let algorithm = |run: &TestRun<Vjezba1>| {
+        let ex = run.exercise();
+        let all: BTreeSet<_> = ex
+            .segments
+            .iter()
+            .filter_map(|s| ex.plan(*s).map(|p| format!("{:?}", p.algorithm)))
+            .collect();
+        assert_eq!(all.len(), 1, "one algorithm for every segment: {all:?}");
+        all.into_iter().next().unwrap()
+    };
+    assert_eq!(algorithm(&run), "Float");
+    let float = fragments_of(&run, LINE_COLOR, RASTER);
+    run.script("key i");
+    assert_eq!(algorithm(&run), "Integer");
+    assert_eq!(fragments_of(&run, LINE_COLOR, RASTER), float);
+    run.script(&click_at("rclick", (1, 1), SIZE.1));
+    assert_eq!(algorithm(&run), "Integer");
+    run.script("key a");
+    assert_eq!(algorithm(&run), "Wu");
+    run.script("key a; key i");
+    assert_eq!(algorithm(&run), "Float");
 }
 
 #[test]
