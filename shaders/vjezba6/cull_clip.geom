@@ -8,8 +8,6 @@
 layout (triangles) in;
 layout (line_strip, max_vertices = 4) out;
 uniform bool u_cull;
-uniform bool u_face_ids;
-uniform vec2 u_target_size;
 
 bool front_facing(vec4 a, vec4 b, vec4 c)
 {
@@ -27,19 +25,6 @@ bool front_facing(vec4 a, vec4 b, vec4 c)
 void main()
 {
     if (u_cull && !front_facing(gl_in[0].gl_Position, gl_in[1].gl_Position, gl_in[2].gl_Position)) {
-        return;
-    }
-    if (u_face_ids) {
-        // Test read-out: instead of its outline, a kept face marks the pixel of column
-        // gl_PrimitiveIDIn in the bottom row, so a test reads the GPU's front-face set exactly,
-        // even for faces so nearly edge-on that their outline covers no pixel of its own.
-        float x = -1.0 + 2.0 * float(gl_PrimitiveIDIn) / u_target_size.x;
-        float y = -1.0 + 1.0 / u_target_size.y;
-        gl_Position = vec4(x, y, 0.0, 1.0);
-        EmitVertex();
-        gl_Position = vec4(x + 2.0 / u_target_size.x, y, 0.0, 1.0);
-        EmitVertex();
-        EndPrimitive();
         return;
     }
     for (int i = 0; i < 4; i++) {

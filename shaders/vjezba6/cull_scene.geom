@@ -11,26 +11,11 @@ uniform mat4 u_view;
 uniform mat4 u_projection;
 uniform vec3 u_eye;
 uniform bool u_cull;
-uniform bool u_face_ids;
-uniform vec2 u_target_size;
 
 void main()
 {
     vec3 n = cross(v_world[1] - v_world[0], v_world[2] - v_world[0]);
     if (u_cull && dot(n, u_eye - v_world[0]) <= 0.0) {
-        return;
-    }
-    if (u_face_ids) {
-        // Test read-out: instead of its outline, a kept face marks the pixel of column
-        // gl_PrimitiveIDIn in the bottom row, so a test reads the GPU's front-face set exactly,
-        // even for faces so nearly edge-on that their outline covers no pixel of its own.
-        float x = -1.0 + 2.0 * float(gl_PrimitiveIDIn) / u_target_size.x;
-        float y = -1.0 + 1.0 / u_target_size.y;
-        gl_Position = vec4(x, y, 0.0, 1.0);
-        EmitVertex();
-        gl_Position = vec4(x + 2.0 / u_target_size.x, y, 0.0, 1.0);
-        EmitVertex();
-        EndPrimitive();
         return;
     }
     mat4 pv = u_projection * u_view;

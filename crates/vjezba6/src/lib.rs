@@ -7,7 +7,7 @@
 use irg_core::app::join_controls;
 use irg_core::app::{Control, Ctx, Exercise, Input, Key};
 use irg_core::gl::Shader;
-use irg_core::glam::{Quat, Vec2, Vec3};
+use irg_core::glam::{Quat, Vec3};
 use irg_core::glow::{self, HasContext};
 use irg_core::scene::{FpsControls, Transform};
 use vjezba5a::{Instance, Lab5Scene, MatrixSource, CLEAR, COLOR_1, COLOR_2, SCENE_KEYS};
@@ -55,10 +55,6 @@ pub struct Vjezba6 {
     pub scene: Lab5Scene,
     /// How back faces are removed now.
     pub culling: Culling,
-    /// Test read-out: the geometry shaders mark each face they keep as pixel (face index, 0)
-    /// instead of drawing its outline, so a test can compare the GPU's set of front faces with
-    /// the CPU's exactly (even for faces seen nearly edge-on). Off in normal use.
-    pub face_ids: bool,
     /// Body 1's and body 2's programs (scene-space and projection-space culling).
     body_shaders: [Shader; 2],
     /// Lab 5's plain wire program, for OpenGL's culling.
@@ -103,7 +99,6 @@ impl Exercise for Vjezba6 {
         Ok(Vjezba6 {
             scene,
             culling: Culling::Shaders,
-            face_ids: false,
             body_shaders,
             wire,
         })
@@ -155,23 +150,16 @@ impl Exercise for Vjezba6 {
         let projection = self.scene.projection_matrix(ctx.size());
         let eye = self.scene.camera.transform.position;
         let cull = self.culling == Culling::Shaders;
-        let face_ids = self.face_ids;
-        let [_, _, w, h] = self.scene.viewport(ctx.size());
-        let target_size = Vec2::new(w as f32, h as f32);
         self.scene.draw_objects(&view, &projection, |s| {
             s.set_vec3("u_eye", eye);
             s.set_bool("u_cull", cull);
             s.set_bool("u_drop_z", false);
-            s.set_bool("u_face_ids", face_ids);
-            s.set_vec2("u_target_size", target_size);
         });
         // SAFETY: as above.
         unsafe {
             gl.disable(glow::CULL_FACE);
             gl.polygon_mode(glow::FRONT_AND_BACK, glow::FILL);
         }
-        if !self.face_ids {
-            self.scene.draw_axes(&view, &projection);
-        }
+        self.scene.draw_axes(&view, &projection);
     }
 }

@@ -3,7 +3,8 @@
 //! of front faces are drawn, those only back faces have are not.
 
 use irg_core::geometry::front_faces;
-use irg_core::glam::{Vec2, Vec3};
+use irg_core::glam::{Vec2, Vec3, Vec4};
+use irg_core::glow::{self, HasContext};
 use irg_core::scene::Camera;
 use irg_core::testing::{self, assert_golden, compare, rgb8, TestRun, Tolerance};
 use vjezba5a::check::{
@@ -228,16 +229,48 @@ fn golden_images() {
     }
 }
 
-/// The GPU's decision per face, read exactly: with `face_ids` each kept face lights pixel
-/// (face index, bottom row). Compared with `geometry::front_faces` for eyes all around each body
-/// and for eyes within 1e-3 of the plane of each of its faces (nearly edge-on), where an image of
-/// the outlines could not tell a kept face from a culled one.
+/// The GPU's decision per face of `body`, read exactly and without anything in the lab's shaders
+/// for it: each face is drawn alone through the body's own program (with the uniforms `render`
+/// gives it) inside a `GL_PRIMITIVES_GENERATED` query, which counts what the geometry shader
+/// emits: one line strip for a kept face, nothing for a culled one.
+fn gpu_kept_faces(run: &TestRun<Vjezba6>, body: usize) -> Vec<bool> {
+    let scene = &run.exercise().scene;
+    let shader = &scene.renderer.objects[body].shader;
+    shader.bind();
+    shader.set_mat4("u_model", &scene.model_matrix(body));
+    shader.set_mat4("u_view", &scene.view_matrix());
+    shader.set_mat4("u_projection", &scene.projection_matrix(SIZE));
+    shader.set_vec3("u_eye", scene.camera.transform.position);
+    shader.set_bool("u_cull", true);
+    shader.set_bool("u_drop_z", false);
+    let gl = run.run.ctx().gl();
+    let faces = scene.mesh().indices().len() / 3;
+    // SAFETY: plain draws and queries on the current context, with the mesh's own VAO.
+    unsafe {
+        gl.bind_vertex_array(Some(scene.mesh().vao()));
+        let query = gl.create_query().unwrap();
+        let kept = (0..faces)
+            .map(|i| {
+                gl.begin_query(glow::PRIMITIVES_GENERATED, query);
+                gl.draw_elements(glow::TRIANGLES, 3, glow::UNSIGNED_INT, (i * 12) as i32);
+                gl.end_query(glow::PRIMITIVES_GENERATED);
+                gl.get_query_parameter_u32(query, glow::QUERY_RESULT) > 0
+            })
+            .collect();
+        gl.delete_query(query);
+        gl.bind_vertex_array(None);
+        kept
+    }
+}
+
+/// Compared with `geometry::front_faces` for eyes all around each body and for eyes within 1e-3
+/// of the plane of each of its faces (nearly edge-on), where an image of the outlines could not
+/// tell a kept face from a culled one.
 #[test]
 fn gpu_front_face_sets_equal_the_cpus_including_nearly_edge_on_faces() {
     let Some(mut run) = testing::run::<Vjezba6>(Some(SIZE), "") else {
         return;
     };
-    run.run.exercise_mut().face_ids = true;
     let mut edge_on_checked = 0;
     for body in 0..2 {
         let scene = &run.exercise().scene;
@@ -265,9 +298,7 @@ fn gpu_front_face_sets_equal_the_cpus_including_nearly_edge_on_faces() {
             let scene = &run.exercise().scene;
             let vp = scene.projection_matrix(SIZE) * scene.view_matrix();
             let faces = front_faces(&world, &indices, eye, vp).unwrap();
-            let gpu: Vec<bool> = (0..faces.scene.len() as u32)
-                .map(|i| run.pixel(i, SIZE.1 - 1) != rgb8(CLEAR))
-                .collect();
+            let gpu = gpu_kept_faces(&run, body);
             let expected = if body == 0 {
                 &faces.scene
             } else {
@@ -290,5 +321,129 @@ fn gpu_front_face_sets_equal_the_cpus_including_nearly_edge_on_faces() {
         edge_on_checked >= 24,
         "{edge_on_checked} nearly edge-on views"
     );
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// The part of a clip-space triangle in front of the near plane (z >= -w), by Sutherland-Hodgman.
+fn clip_to_near(tri: [Vec4; 3]) -> Vec<Vec4> {
+    let inside = |v: Vec4| v.z + v.w;
+    let mut out = Vec::new();
+    for i in 0..3 {
+        let (p, q) = (tri[i], tri[(i + 1) % 3]);
+        let (fp, fq) = (inside(p), inside(q));
+        if fp >= 0.0 {
+            out.push(p);
+        }
+        if (fp >= 0.0) != (fq >= 0.0) {
+            out.push(p + (q - p) * (fp / (fp - fq)));
+        }
+    }
+    out
+}
+
+/// Twice the signed area on screen (NDC, counter-clockwise positive) of a clipped polygon.
+fn screen_area2(poly: &[Vec4]) -> f32 {
+    let pts: Vec<Vec2> = poly.iter().map(|v| v.truncate().truncate() / v.w).collect();
+    (0..pts.len())
+        .map(|i| pts[i].perp_dot(pts[(i + 1) % pts.len()]))
+        .sum()
+}
+
+/// Lab 6 in projection space for faces that cross the eye plane or lie behind the eye: with the
+/// eye inside or just outside the body, every face whose part in front of the near plane is
+/// visible is kept exactly when that part runs counter-clockwise on the screen (an independent
+/// reference: clip first, then the shoelace area). In scene space (body 1) those views keep
+/// exactly the faces the eye is above, by the plane equation ax + by + cz + d > 0.
+#[test]
+fn culling_is_right_for_faces_crossing_the_eye_plane_or_behind_the_eye() {
+    let Some(mut run) = testing::run::<Vjezba6>(Some(SIZE), "") else {
+        return;
+    };
+    let mut crossing = 0;
+    for body in 0..2 {
+        let scene = &run.exercise().scene;
+        let m = scene.model_matrix(body);
+        let centre = scene.renderer.objects[body].transform.position;
+        let world: Vec<Vec3> = scene
+            .mesh()
+            .positions()
+            .iter()
+            .map(|p| m.transform_point3(*p))
+            .collect();
+        let indices: Vec<u32> = scene.mesh().indices().to_vec();
+        // The body is the cube scaled by 0.7: eyes inside it and just outside its faces, looking
+        // past the centre so that faces lie on both sides of the eye.
+        let eyes = [
+            centre + Vec3::new(0.3, 0.2, 0.1),
+            centre + Vec3::new(-0.5, 0.4, 0.55),
+            centre + Vec3::new(0.75, 0.1, -0.2),
+            centre + Vec3::new(0.2, -0.8, 0.3),
+            centre + Vec3::new(-0.9, 0.6, -0.72),
+        ];
+        for eye in eyes {
+            let scene = &mut run.run.exercise_mut().scene;
+            for (i, o) in scene.renderer.objects.iter_mut().enumerate() {
+                o.visible = i == body;
+            }
+            let target = centre + (centre - eye).normalize() * 0.5 + Vec3::new(0.0, 0.05, 0.0);
+            scene.camera = Camera::looking_at(eye, target, Vec3::Y);
+            run.script("");
+            let scene = &run.exercise().scene;
+            let vp = scene.projection_matrix(SIZE) * scene.view_matrix();
+            let gpu = gpu_kept_faces(&run, body);
+            for (f, t) in indices.chunks_exact(3).enumerate() {
+                let [a, b, c] = [0, 1, 2].map(|k| world[t[k] as usize]);
+                if body == 0 {
+                    let n = (b - a).cross(c - a);
+                    let d = -n.dot(a);
+                    let above = n.dot(eye) + d > 0.0;
+                    assert_eq!(gpu[f], above, "scene space, face {f}, eye {eye}");
+                    continue;
+                }
+                let clip = [a, b, c].map(|p| vp * p.extend(1.0));
+                let ws = clip.map(|v| v.w);
+                if ws.iter().any(|w| *w <= 0.0) && ws.iter().any(|w| *w > 0.0) {
+                    crossing += 1;
+                }
+                let visible = clip_to_near(clip);
+                if visible.len() < 3 {
+                    continue;
+                }
+                let area = screen_area2(&visible);
+                if area.abs() < 1e-5 {
+                    continue;
+                }
+                assert_eq!(gpu[f], area > 0.0, "projection space, face {f}, eye {eye}");
+            }
+        }
+    }
+    assert!(crossing >= 5, "only {crossing} faces cross the eye plane");
+
+    // Looking away from a body just behind the eye: all its faces lie behind the eye, and none
+    // may come back mirrored into the picture, whatever the culling decided.
+    for body in 0..2 {
+        let centre = run.exercise().scene.renderer.objects[body]
+            .transform
+            .position;
+        let eye = centre + Vec3::new(0.1, 0.2, 1.6);
+        let scene = &mut run.run.exercise_mut().scene;
+        for (i, o) in scene.renderer.objects.iter_mut().enumerate() {
+            o.visible = i == body;
+        }
+        scene.camera = Camera::looking_at(eye, eye + (eye - centre), Vec3::Y);
+        run.script("");
+        let scene = &run.exercise().scene;
+        let mvp = scene.projection_matrix(SIZE) * scene.view_matrix() * scene.model_matrix(body);
+        assert!(scene
+            .mesh()
+            .positions()
+            .iter()
+            .all(|p| (mvp * p.extend(1.0)).w < 0.0));
+        let picture = Picture::new(SIZE.0, SIZE.1, run.image.as_raw());
+        assert!(
+            vjezba5a::check::wire_pixels(&picture, rgb8(CLEAR)).is_empty(),
+            "body {body} behind the eye is drawn"
+        );
+    }
     assert_eq!(run.gl_errors(), 0);
 }
