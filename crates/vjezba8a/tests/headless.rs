@@ -82,3 +82,11 @@ fn golden_random_face_colours_without_z_buffer() {
     };
     assert_golden("vjezba8a-random-no-z", &run.image, Tolerance::default());
 }
+
+/// The normal matrix (mat3(transpose(inverse(model))), the chapter's hint) with a model that is
+/// turned and scaled non-uniformly: the colours are those of the surface's true normal.
+#[test]
+fn normals_stay_true_under_a_non_uniform_scale() {
+    let compared = checks::assert_normal_matrix_keeps_normals_true::<ConstantShading>();
+    eprintln!("{compared} pixels compared");
+}

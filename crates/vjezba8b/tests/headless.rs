@@ -37,3 +37,11 @@ fn golden_gouraud_shading() {
     assert_golden("vjezba8b", &run.image, Tolerance::default());
     assert_eq!(run.gl_errors(), 0);
 }
+
+/// The normal matrix (mat3(transpose(inverse(model))), the chapter's hint) with a model that is
+/// turned and scaled non-uniformly: the colours are those of the surface's true normal.
+#[test]
+fn normals_stay_true_under_a_non_uniform_scale() {
+    let compared = checks::assert_normal_matrix_keeps_normals_true::<GouraudShading>();
+    eprintln!("{compared} pixels compared");
+}

@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU32, Ordering};
 
-use irg_core::glam::{Vec2, Vec3};
+use irg_core::glam::{Quat, Vec2, Vec3};
 use irg_core::scene::{Camera, Light, LightingOptions, Material, Transform};
 use irg_core::testing::{self, rgb8};
 
@@ -20,16 +20,45 @@ pub const SIZE: (u32, u32) = (200, 200);
 /// a student would pass on the command line). Each call writes its own file: tests run in parallel
 /// threads, and one thread must not rewrite the file another is importing.
 pub fn quad_model() -> PathBuf {
+    write_obj(
+        "quad",
+        "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n",
+    )
+}
+
+/// A flat quad in the plane x + z = 0, facing (1, 0, 1), with that normal in the file: tilted
+/// against the axes, so that a non-uniform scale changes its normal's direction.
+pub fn tilted_quad_model() -> PathBuf {
+    write_obj(
+        "tilted-quad",
+        "v -0.7 -1 0.7\nv 0.7 -1 -0.7\nv 0.7 1 -0.7\nv -0.7 1 0.7\nvn 0.7071 0 0.7071\n\
+         f 1//1 2//1 3//1\nf 1//1 3//1 4//1\n",
+    )
+}
+
+/// Writes `obj` to its own file in the temp folder (tests run in parallel threads, and one thread
+/// must not rewrite the file another is importing).
+fn write_obj(name: &str, obj: &str) -> PathBuf {
     static NEXT: AtomicU32 = AtomicU32::new(0);
     let n = NEXT.fetch_add(1, Ordering::Relaxed);
     let path = std::env::temp_dir().join(format!(
-        "irglab-vjezba8-quad-{}-{n}.obj",
+        "irglab-vjezba8-{name}-{}-{n}.obj",
         std::process::id()
     ));
-    let obj =
-        "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n";
     std::fs::write(&path, obj).unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
     path
+}
+
+/// Where the normals of [`expected`]'s prediction come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Normals {
+    /// The file's normals through irg-core's normal matrix (what the program does).
+    NormalMatrix,
+    /// Each triangle's own normal, from its vertices after the model matrix: the true normal of
+    /// a flat surface however it was scaled, computed without any normal matrix.
+    Geometric,
+    /// The wrong rule the chapter warns about: the file's normals through mat3(model) itself.
+    ModelMatrix,
 }
 
 /// The scene of the quad checks: the eye on the quad's axis, one light behind the eye (so its
@@ -73,6 +102,17 @@ pub fn expected<M: Method>(
     px: u32,
     py: u32,
 ) -> Option<Vec3> {
+    expected_with::<M>(demo, size, px, py, Normals::NormalMatrix)
+}
+
+/// [`expected`] with the normals taken from `normals`.
+pub fn expected_with<M: Method>(
+    demo: &ShadingDemo<M>,
+    size: (u32, u32),
+    px: u32,
+    py: u32,
+    normals: Normals,
+) -> Option<Vec3> {
     let (origin, dir) = pixel_ray(&demo.camera, size, px, py);
     let mesh = demo.shown_mesh();
     let model = demo.shown().transform.model_matrix();
@@ -84,7 +124,12 @@ pub fn expected<M: Method>(
     for tri in mesh.indices().chunks_exact(3) {
         let ids = [tri[0] as usize, tri[1] as usize, tri[2] as usize];
         let p = ids.map(|i| model.transform_point3(mesh.positions()[i]));
-        let n = ids.map(|i| normal_matrix * mesh.normals()[i]);
+        let face = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
+        let n = ids.map(|i| match normals {
+            Normals::NormalMatrix => normal_matrix * mesh.normals()[i],
+            Normals::Geometric => face,
+            Normals::ModelMatrix => irg_core::glam::Mat3::from_mat4(model) * mesh.normals()[i],
+        });
         let Some((t, b)) = intersect(origin, dir, p) else {
             continue;
         };
@@ -128,8 +173,53 @@ fn intersect(origin: Vec3, dir: Vec3, [a, b, c]: [Vec3; 3]) -> Option<(f32, Vec3
 /// (a triangle edge of constant shading, a toon band) are left out, since a last-bit difference
 /// decides their side. Returns how many pixels were compared (0 when skipped).
 pub fn assert_quad_matches_cpu<M: Method>(setup: impl Fn(&mut ShadingDemo<M>)) -> usize {
+    assert_model_matches_cpu::<M>(quad_model(), Normals::NormalMatrix, setup)
+}
+
+/// Lab 8's hint, checked: a tilted quad, turned and scaled non-uniformly by its model matrix, is
+/// shaded with its true normal (from its transformed vertices, no normal matrix involved), and
+/// the wrong rule, mat3(model), would give visibly other colours. Returns the pixels compared.
+pub fn assert_normal_matrix_keeps_normals_true<M: Method>() -> usize {
+    let place = |demo: &mut ShadingDemo<M>| {
+        let t = &mut demo.shown_mut().transform;
+        t.set_scale(Vec3::new(0.4, 1.0, 2.0));
+        t.set_orientation(Quat::from_rotation_y(-60f32.to_radians()) * Quat::from_rotation_x(0.2));
+    };
+    let compared = assert_model_matches_cpu::<M>(tilted_quad_model(), Normals::Geometric, place);
+    if M::EVALUATION == Evaluation::PerTriangle {
+        // Constant shading takes each triangle's normal from its world-space vertices (geometry
+        // shader): no normal matrix is involved, and the comparison above is the whole check.
+        return compared;
+    }
+    // The test can fail: with mat3(model) the centre would look different.
     let Some(mut run) =
-        testing::run_with_model::<ShadingDemo<M>>(Some(SIZE), Some(quad_model()), "")
+        testing::run_with_model::<ShadingDemo<M>>(Some(SIZE), Some(tilted_quad_model()), "")
+    else {
+        return compared;
+    };
+    let demo = run.run.exercise_mut();
+    quad_scene(demo);
+    place(demo);
+    run.script("frames 1");
+    let demo = run.exercise();
+    let (cx, cy) = (SIZE.0 / 2, SIZE.1 / 2);
+    let right = expected_with(demo, SIZE, cx, cy, Normals::Geometric).unwrap();
+    let wrong = expected_with(demo, SIZE, cx, cy, Normals::ModelMatrix).unwrap();
+    assert!(
+        (right - wrong).abs().max_element() > 0.05,
+        "the scene cannot tell the normal matrix from mat3(model): {right} vs {wrong}"
+    );
+    compared
+}
+
+/// Renders `model` in the quad scene with `setup` applied after [`quad_scene`] and compares a grid
+/// of pixels with the CPU model using `normals` (see [`assert_quad_matches_cpu`]).
+fn assert_model_matches_cpu<M: Method>(
+    model: PathBuf,
+    normals: Normals,
+    setup: impl Fn(&mut ShadingDemo<M>),
+) -> usize {
+    let Some(mut run) = testing::run_with_model::<ShadingDemo<M>>(Some(SIZE), Some(model), "")
     else {
         return 0;
     };
@@ -142,12 +232,12 @@ pub fn assert_quad_matches_cpu<M: Method>(setup: impl Fn(&mut ShadingDemo<M>)) -
     let (mut compared, mut outliers) = (0, Vec::new());
     for py in (4..SIZE.1 - 4).step_by(7) {
         for px in (4..SIZE.0 - 4).step_by(7) {
-            let Some(here) = expected(demo, SIZE, px, py) else {
+            let Some(here) = expected_with(demo, SIZE, px, py, normals) else {
                 continue;
             };
             let neighbours = [(px - 1, py), (px + 1, py), (px, py - 1), (px, py + 1)];
             let jump = neighbours.iter().any(|&(x, y)| {
-                expected(demo, SIZE, x, y)
+                expected_with(demo, SIZE, x, y, normals)
                     .is_none_or(|c| (c - here).abs().max_element() > 2.0 / 255.0)
             });
             if jump {

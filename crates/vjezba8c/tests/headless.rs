@@ -167,3 +167,11 @@ fn the_three_copies_of_the_glsl_phong_model_are_identical() {
 fn frame_time_of_the_head_against_an_empty_frame() {
     testing::report_frame_time::<Vjezba8c>((1280, 720), "", 60);
 }
+
+/// The normal matrix (mat3(transpose(inverse(model))), the chapter's hint) with a model that is
+/// turned and scaled non-uniformly: the colours are those of the surface's true normal.
+#[test]
+fn normals_stay_true_under_a_non_uniform_scale() {
+    let compared = checks::assert_normal_matrix_keeps_normals_true::<PhongShading>();
+    eprintln!("{compared} pixels compared");
+}
