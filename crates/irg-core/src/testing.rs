@@ -187,19 +187,24 @@ fn close(a: &Rgba<u8>, b: &Rgba<u8>, channel: u8) -> bool {
         .all(|(x, y)| x.abs_diff(*y) <= channel)
 }
 
-/// Pixels of `from` that have no pixel within `channel` in the 3x3 neighbourhood of the same
-/// place in `to`.
+/// Pixels of `from` that match nothing in `to`: not the pixel at the same place (within
+/// `channel`), nor, where `from` has an edge there (a neighbour not within `channel` of the
+/// pixel), any pixel of the 3x3 neighbourhood. The neighbourhood forgives an edge that a
+/// rasteriser put one pixel over; in a smooth region there is no edge to move, so a change of
+/// colour there (a darker ambient term, a missing highlight) is not forgiven.
 fn unmatched(from: &RgbaImage, to: &RgbaImage, channel: u8) -> usize {
     let (w, h) = from.dimensions();
+    let around = |x: u32, y: u32| {
+        (y.saturating_sub(1)..=(y + 1).min(h - 1))
+            .flat_map(move |ny| (x.saturating_sub(1)..=(x + 1).min(w - 1)).map(move |nx| (nx, ny)))
+    };
     let mut count = 0;
     for (x, y, p) in from.enumerate_pixels() {
         if close(p, to.get_pixel(x, y), channel) {
             continue;
         }
-        let found = (y.saturating_sub(1)..=(y + 1).min(h - 1)).any(|ny| {
-            (x.saturating_sub(1)..=(x + 1).min(w - 1))
-                .any(|nx| close(p, to.get_pixel(nx, ny), channel))
-        });
+        let edge = around(x, y).any(|(nx, ny)| !close(p, from.get_pixel(nx, ny), channel));
+        let found = edge && around(x, y).any(|(nx, ny)| close(p, to.get_pixel(nx, ny), channel));
         count += usize::from(!found);
     }
     count
@@ -220,8 +225,9 @@ fn background(image: &RgbaImage) -> Rgba<u8> {
 }
 
 /// Compares a picture with its reference so that what rasterisers legitimately differ in passes
-/// and missing or extra content fails. A pixel counts as matched when a pixel within one pixel of
-/// it in the other image is within `tolerance.channel` in every channel; this is counted both ways
+/// and missing or extra content fails. A pixel counts as matched when the pixel at its place in
+/// the other image is within `tolerance.channel` in every channel, or, on an edge, one within one
+/// pixel of it is (see `unmatched`); this is counted both ways
 /// (reference pixels missing from the picture, picture pixels absent from the reference), and the
 /// unmatched ones may be at most `tolerance.budget` of the reference's drawn pixels (those not of
 /// its background colour), not of the frame, so a thin line in a sparse picture still counts.
@@ -450,12 +456,28 @@ mod tests {
             err.contains("20 reference pixels") && err.contains("20 drawn"),
             "{err}"
         );
+        // A smooth region that changes colour (beyond the channel tolerance) is not excused by
+        // the neighbourhood: there is no edge to have moved.
+        let mut gradient =
+            RgbaImage::from_fn(30, 10, |x, _| Rgba([100 + 2 * x as u8, 90, 80, 255]));
+        let reference = gradient.clone();
+        gradient.pixels_mut().for_each(|p| p.0[0] += 12);
+        assert!(compare(
+            &reference,
+            &gradient,
+            Tolerance {
+                channel: 8,
+                budget: 0.5
+            }
+        )
+        .is_err());
         // Extra content counts too.
         assert!(compare(&blank, &a, Tolerance::default()).is_err());
-        // The budget is a fraction of the drawn pixels, not of the frame's 300.
+        // The budget is a fraction of the drawn pixels, not of the frame's 300: the 20 missing
+        // line pixels count, and the 20 background pixels in their place count too.
         let loose = Tolerance {
             channel: 8,
-            budget: 1.0,
+            budget: 2.0,
         };
         assert!(compare(&a, &blank, loose).is_ok());
         let c = RgbaImage::new(5, 5);
