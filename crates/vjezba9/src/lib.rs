@@ -218,11 +218,9 @@ impl Exercise for Vjezba9 {
         let (mesh, material, textures, has_diffuse_map) = Self::load_head(ctx, &path)
             .with_context(|| format!("loading the head {}", path.display()))?;
         let shader = ctx.load_shader(&["vjezba9/textured.vert", "vjezba9/textured.frag"])?;
-        // A bright ambient so that the ambient occlusion map (which only darkens ambient) shows.
-        let light = Light {
-            ambient: Vec3::splat(2.0),
-            ..Light::default()
-        };
+        // The chapter's model keeps intensities in [0, 1]: a white light of full intensity, and
+        // the ambient term Ia * ka with the material's own ka (0.1 in the course's .mtl).
+        let light = Light::default();
         Ok(Vjezba9 {
             mesh,
             material,
