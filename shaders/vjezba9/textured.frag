@@ -19,6 +19,7 @@ struct Light {
 in vec3 v_world;
 in vec3 v_normal;
 in vec3 v_tangent;
+in float v_handedness;
 in vec2 v_uv;
 
 uniform Material u_material;
@@ -42,14 +43,15 @@ void main()
 {
     vec3 n = normalize(v_normal);
     vec3 v = normalize(u_eye - v_world);
-    // The tangent frame: T made orthogonal to N (Gram-Schmidt), B completes it. A model without
-    // tangents (no uvs) has none, and the tangent-space maps are skipped.
+    // The tangent frame: T made orthogonal to N (Gram-Schmidt), B completes it with the
+    // handedness the import found (mirrored UVs flip it). A model without tangents (no uvs) has
+    // none, and the tangent-space maps are skipped.
     vec3 t = v_tangent - dot(v_tangent, n) * n;
     bool has_frame = dot(t, t) > 1e-8;
     mat3 tbn = mat3(1.0);
     if (has_frame) {
         t = normalize(t);
-        tbn = mat3(t, cross(n, t), n);
+        tbn = mat3(t, cross(n, t) * (v_handedness < 0.0 ? -1.0 : 1.0), n);
     }
 
     vec2 uv = v_uv;

@@ -17,7 +17,7 @@ use criterion::{criterion_group, Criterion, Throughput};
 use irg_core::assets::import::{load_model, MeshData, ModelData};
 use irg_core::geometry::{normalization_matrix, vertex_normals, Aabb};
 use irg_core::glam::Vec3;
-use irg_core::scene::{interleave, merge_meshes};
+use irg_core::scene::{interleave, merge_meshes, tangent_frames};
 
 /// Quads per side of the grid: 2 * 708^2 = 1,002,528 triangles.
 const QUADS: usize = 708;
@@ -51,7 +51,8 @@ fn prepare(model: &ModelData) -> Vec<f32> {
     let mut mesh = merge_meshes(model);
     let normals = normals_of(&mesh);
     normalise(&mut mesh.positions);
-    interleave(&mesh.positions, &normals, &mesh.uvs, &mesh.tangents)
+    let tangents = tangent_frames(&normals, &mesh.tangents, &mesh.bitangents);
+    interleave(&mesh.positions, &normals, &mesh.uvs, &tangents)
 }
 
 fn normals_of(mesh: &MeshData) -> Vec<Vec3> {
@@ -149,15 +150,9 @@ fn bench_stages(c: &mut Criterion, fx: &Fixture) {
         let mut positions = merged.positions.clone();
         b.iter(|| normalise(black_box(&mut positions)))
     });
+    let frames = tangent_frames(&normals, &merged.tangents, &merged.bitangents);
     group.bench_function("interleave", |b| {
-        b.iter(|| {
-            interleave(
-                black_box(&merged.positions),
-                &normals,
-                &merged.uvs,
-                &merged.tangents,
-            )
-        })
+        b.iter(|| interleave(black_box(&merged.positions), &normals, &merged.uvs, &frames))
     });
     group.bench_function("all_of_ours", |b| b.iter(|| prepare(black_box(&fx.model))));
     group.finish();

@@ -1,7 +1,7 @@
 use std::path::Path;
 use std::rc::Rc;
 
-use glam::{Mat3, Mat4, Vec2, Vec3};
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use glow::HasContext;
 
 use super::material::Material;
@@ -9,9 +9,10 @@ use crate::assets::import::{load_model, ImportError, MaterialData, MeshData, Mod
 use crate::geometry::{normalization_matrix, vertex_normals, Aabb, GeometryError};
 use crate::gl::as_bytes;
 
-/// Floats per interleaved vertex: position 3, normal 3, uv 2, tangent 3 (attribute locations 0, 1,
-/// 2, 3 in every shader of the project).
-pub const FLOATS_PER_VERTEX: usize = 11;
+/// Floats per interleaved vertex: position 3, normal 3, uv 2, tangent 4 (attribute locations 0, 1,
+/// 2, 3 in every shader of the project). The tangent's w is its handedness: +1 when the bitangent
+/// is N x T, -1 where the texture is mirrored (see [`tangent_frames`]).
+pub const FLOATS_PER_VERTEX: usize = 12;
 
 /// Why a mesh could not be made.
 #[derive(Debug, thiserror::Error)]
@@ -77,17 +78,37 @@ pub fn merge_meshes(model: &ModelData) -> MeshData {
             );
         }
         if any_tangents {
-            out.tangents.extend(
-                m.tangents
-                    .iter()
-                    .copied()
-                    .chain(std::iter::repeat(Vec3::ZERO))
-                    .take(n),
-            );
+            for (merged, part) in [
+                (&mut out.tangents, &m.tangents),
+                (&mut out.bitangents, &m.bitangents),
+            ] {
+                merged.extend(
+                    part.iter()
+                        .copied()
+                        .chain(std::iter::repeat(Vec3::ZERO))
+                        .take(n),
+                );
+            }
         }
         out.indices.extend(m.indices.iter().map(|i| i + base));
     }
     out
+}
+
+/// The tangent frames the shaders get: each tangent with its handedness in w, -1 where the
+/// import's bitangent points against N x T (the texture is mirrored there, as on the mirrored half
+/// of a symmetric model), else +1. A shader then rebuilds B = w (N x T) and needs no third
+/// attribute. Without bitangents every frame is right-handed.
+pub fn tangent_frames(normals: &[Vec3], tangents: &[Vec3], bitangents: &[Vec3]) -> Vec<Vec4> {
+    tangents
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let n = normals.get(i).copied().unwrap_or(Vec3::ZERO);
+            let mirrored = bitangents.get(i).is_some_and(|b| n.cross(*t).dot(*b) < 0.0);
+            t.extend(if mirrored { -1.0 } else { 1.0 })
+        })
+        .collect()
 }
 
 /// Interleaves the attributes for the GPU (missing uvs or tangents become zeros).
@@ -95,14 +116,14 @@ pub fn interleave(
     positions: &[Vec3],
     normals: &[Vec3],
     uvs: &[Vec2],
-    tangents: &[Vec3],
+    tangents: &[Vec4],
 ) -> Vec<f32> {
     let mut out = Vec::with_capacity(positions.len() * FLOATS_PER_VERTEX);
     for (i, p) in positions.iter().enumerate() {
         let n = normals.get(i).copied().unwrap_or(Vec3::ZERO);
         let uv = uvs.get(i).copied().unwrap_or(Vec2::ZERO);
-        let t = tangents.get(i).copied().unwrap_or(Vec3::ZERO);
-        out.extend_from_slice(&[p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y, t.x, t.y, t.z]);
+        let t = tangents.get(i).copied().unwrap_or(Vec4::ZERO);
+        out.extend_from_slice(&[p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y, t.x, t.y, t.z, t.w]);
     }
     out
 }
@@ -119,7 +140,7 @@ pub struct Mesh {
     file_normals: Vec<Vec3>,
     computed_normals: bool,
     uvs: Vec<Vec2>,
-    tangents: Vec<Vec3>,
+    tangents: Vec<Vec4>,
     indices: Vec<u32>,
     vao: glow::VertexArray,
     vbo: glow::Buffer,
@@ -146,6 +167,7 @@ impl Mesh {
         check("normals", data.normals.len())?;
         check("uvs", data.uvs.len())?;
         check("tangents", data.tangents.len())?;
+        check("bitangents", data.bitangents.len())?;
         // Validates the indices too.
         let computed = vertex_normals(&data.positions, &data.indices)?;
         let computed_normals = data.normals.is_empty();
@@ -157,19 +179,21 @@ impl Mesh {
                 gl.create_buffer().map_err(MeshError::Gl)?,
             )
         };
+        let normals = if computed_normals {
+            computed
+        } else {
+            data.normals.clone()
+        };
+        let tangents = tangent_frames(&normals, &data.tangents, &data.bitangents);
         let mut mesh = Mesh {
             gl: Rc::clone(gl),
             name: data.name.clone(),
             positions: data.positions.clone(),
-            normals: if computed_normals {
-                computed
-            } else {
-                data.normals.clone()
-            },
+            normals,
             file_normals: data.normals.clone(),
             computed_normals,
             uvs: data.uvs.clone(),
-            tangents: data.tangents.clone(),
+            tangents,
             indices: data.indices.clone(),
             vao,
             vbo,
@@ -214,7 +238,7 @@ impl Mesh {
         unsafe {
             gl.bind_vertex_array(Some(self.vao));
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(self.vbo));
-            for (location, size, offset) in [(0, 3, 0), (1, 3, 3), (2, 2, 6), (3, 3, 8)] {
+            for (location, size, offset) in [(0, 3, 0), (1, 3, 3), (2, 2, 6), (3, 4, 8)] {
                 gl.enable_vertex_attrib_array(location);
                 gl.vertex_attrib_pointer_f32(
                     location,
@@ -261,8 +285,16 @@ impl Mesh {
                 *n = (normal_matrix * *n).normalize_or_zero();
             }
         }
+        // A mirroring transform (negative determinant) turns every frame's handedness over.
+        let flip = if linear.determinant() < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
         for t in &mut self.tangents {
-            *t = (linear * *t).normalize_or_zero();
+            *t = (linear * t.truncate())
+                .normalize_or_zero()
+                .extend(t.w * flip);
         }
         self.upload_vertices();
     }
@@ -341,8 +373,8 @@ impl Mesh {
         &self.uvs
     }
 
-    /// Tangents (empty when the file has none).
-    pub fn tangents(&self) -> &[Vec3] {
+    /// Tangents with their handedness in w (empty when the file has none; see [`tangent_frames`]).
+    pub fn tangents(&self) -> &[Vec4] {
         &self.tangents
     }
 
@@ -387,7 +419,33 @@ mod tests {
         );
         assert_eq!(
             v,
-            vec![1.0, 2.0, 3.0, 0.0, 0.0, 1.0, 0.5, 0.25, 0.0, 0.0, 0.0]
+            vec![1.0, 2.0, 3.0, 0.0, 0.0, 1.0, 0.5, 0.25, 0.0, 0.0, 0.0, 0.0]
+        );
+    }
+
+    #[test]
+    fn tangent_frames_carry_the_handedness_of_mirrored_uvs() {
+        // N = +z, T = +x: B = +y is right-handed (u right, v up); B = -y is a texture mirrored in v,
+        // and T = -x with B = +y one mirrored in u.
+        let n = [Vec3::Z; 3];
+        let t = [Vec3::X, Vec3::X, Vec3::NEG_X];
+        let b = [Vec3::Y, Vec3::NEG_Y, Vec3::Y];
+        let frames = tangent_frames(&n, &t, &b);
+        assert_eq!(
+            frames,
+            vec![
+                Vec3::X.extend(1.0),
+                Vec3::X.extend(-1.0),
+                Vec3::NEG_X.extend(-1.0)
+            ]
+        );
+        // Rebuilding B = w (N x T) gives the import's bitangent back.
+        for (f, b) in frames.iter().zip(b) {
+            assert_eq!(Vec3::Z.cross(f.truncate()) * f.w, b);
+        }
+        assert_eq!(
+            tangent_frames(&n, &t, &[]),
+            t.map(|t| t.extend(1.0)).to_vec()
         );
     }
 

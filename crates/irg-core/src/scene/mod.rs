@@ -20,7 +20,7 @@ pub use lighting::{
 };
 pub use lines::Lines;
 pub use material::{Light, LightUniforms, Material};
-pub use mesh::{interleave, merge_meshes, Mesh, MeshError, FLOATS_PER_VERTEX};
+pub use mesh::{interleave, merge_meshes, tangent_frames, Mesh, MeshError, FLOATS_PER_VERTEX};
 pub use renderer::{DrawStats, MeshId, Object, Renderer};
 pub use shadow_map::*;
 pub use transform::Transform;
