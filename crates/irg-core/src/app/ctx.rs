@@ -16,6 +16,7 @@ pub struct Ctx {
     assets: Assets,
     model: Option<PathBuf>,
     size: (u32, u32),
+    scale_factor: f64,
     screen: Option<glow::Framebuffer>,
     headless: bool,
     time: f32,
@@ -42,6 +43,7 @@ impl Ctx {
             assets,
             model,
             size,
+            scale_factor: 1.0,
             screen,
             headless: screen.is_some(),
             time: 0.0,
@@ -114,6 +116,13 @@ impl Ctx {
     /// Drawable size in physical pixels.
     pub fn size(&self) -> (u32, u32) {
         self.size
+    }
+
+    /// Physical pixels per logical pixel: 2 on a Retina display or at 200 % in Windows, 1 headless.
+    /// Window sizes and raster fragments are logical, so the labs look the same size on every
+    /// screen; [`size`](Self::size), input positions and screenshots are physical.
+    pub fn scale_factor(&self) -> f64 {
+        self.scale_factor
     }
 
     /// Width / height of the drawable.
@@ -201,6 +210,14 @@ impl Ctx {
 
     pub(crate) fn set_time(&mut self, seconds: f32) {
         self.time = seconds;
+    }
+
+    pub(crate) fn set_scale_factor(&mut self, factor: f64) {
+        self.scale_factor = if factor.is_finite() && factor > 0.0 {
+            factor
+        } else {
+            1.0
+        };
     }
 
     pub(crate) fn set_size(&mut self, size: (u32, u32)) {

@@ -136,3 +136,56 @@ pub enum Input {
         height: u32,
     },
 }
+
+impl Input {
+    /// The event with its window positions multiplied by `factor`: a script's logical pixels made
+    /// physical, so a script clicks the same spot at every scale factor. Relative motion (a
+    /// device's raw units, what camera steering is tuned to) and sizes stay as they are.
+    pub(crate) fn at_scale(self, factor: f64) -> Input {
+        match self {
+            Input::MousePress { button, x, y } => Input::MousePress {
+                button,
+                x: x * factor,
+                y: y * factor,
+            },
+            Input::MouseRelease { button, x, y } => Input::MouseRelease {
+                button,
+                x: x * factor,
+                y: y * factor,
+            },
+            Input::CursorMoved { x, y } => Input::CursorMoved {
+                x: x * factor,
+                y: y * factor,
+            },
+            other => other,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scripts_scale_positions_not_motion() {
+        let press = Input::MousePress {
+            button: MouseButton::Left,
+            x: 10.5,
+            y: 3.0,
+        };
+        assert_eq!(
+            press.at_scale(2.0),
+            Input::MousePress {
+                button: MouseButton::Left,
+                x: 21.0,
+                y: 6.0
+            }
+        );
+        let motion = Input::MouseMotion { dx: 5.0, dy: -2.0 };
+        assert_eq!(motion.clone().at_scale(2.0), motion);
+        assert_eq!(
+            Input::KeyPress(Key::Tab).at_scale(2.0),
+            Input::KeyPress(Key::Tab)
+        );
+    }
+}

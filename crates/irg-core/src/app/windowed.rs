@@ -18,7 +18,7 @@ use glutin::prelude::*;
 use glutin::surface::{Surface, SwapInterval, WindowSurface};
 use glutin_winit::{DisplayBuilder, GlWindow};
 use winit::application::ApplicationHandler;
-use winit::dpi::PhysicalSize;
+use winit::dpi::LogicalSize;
 use winit::event::{DeviceEvent, DeviceId, ElementState, KeyEvent, MouseScrollDelta, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy};
 use winit::keyboard::{Key as WinitKey, NamedKey};
@@ -116,10 +116,11 @@ fn no_gl(what: &str, detail: impl std::fmt::Display) -> StartError {
 
 impl<E: Exercise> App<E> {
     fn open(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<Live<E>> {
+        // Logical pixels: on a HiDPI screen the window keeps the size the course shows.
         let size = self.options.size.unwrap_or(E::SIZE);
         let attributes = Window::default_attributes()
             .with_title(E::TITLE)
-            .with_inner_size(PhysicalSize::new(size.0, size.1))
+            .with_inner_size(LogicalSize::new(size.0, size.1))
             .with_resizable(true);
         let template = ConfigTemplateBuilder::new()
             .with_depth_size(24)
@@ -183,6 +184,7 @@ impl<E: Exercise> App<E> {
             None,
             errors,
         );
+        ctx.set_scale_factor(window.scale_factor());
         ctx.begin_frame();
         let exercise = E::new(&mut ctx).map_err(StartError::Exercise)?;
         Ok(Live {
@@ -219,12 +221,14 @@ impl<E: Exercise> App<E> {
             let Some(step) = self.script.pop_front() else {
                 break;
             };
+            // A script's positions and sizes are logical pixels, as the window's size is.
+            let factor = self.live.as_ref().map_or(1.0, |l| l.window.scale_factor());
             match step {
-                Step::Event(e) => self.send(e),
+                Step::Event(e) => self.send(e.at_scale(factor)),
                 Step::Frames(n) => self.wait_frames = n,
                 Step::Resize(w, h) => {
                     if let Some(live) = &self.live {
-                        let _ = live.window.request_inner_size(PhysicalSize::new(w, h));
+                        let _ = live.window.request_inner_size(LogicalSize::new(w, h));
                     }
                 }
                 Step::Screenshot(p) => {
@@ -479,6 +483,14 @@ impl<E: Exercise> ApplicationHandler<UserEvent> for App<E> {
                     width: size.width,
                     height: size.height,
                 });
+            }
+            // Moved to a screen with another scale factor: winit resizes the window to keep its
+            // logical size (a Resized event follows); fragments follow the new factor.
+            WindowEvent::ScaleFactorChanged { scale_factor, .. } => {
+                if let Some(live) = self.live.as_mut() {
+                    live.ctx.set_scale_factor(scale_factor);
+                    live.window.request_redraw();
+                }
             }
             WindowEvent::RedrawRequested => self.redraw(event_loop),
             WindowEvent::KeyboardInput { event, .. } => self.key(event_loop, &event),

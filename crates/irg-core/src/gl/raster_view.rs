@@ -18,9 +18,11 @@ use crate::raster::{fragment_from_window, raster_size_for_window, Grafika};
 const SHADER_FILES: [&str; 2] = ["common/raster.vert", "common/raster.frag"];
 
 /// Draws a [`Grafika`] as an RGBA8 texture with NEAREST filtering, so each fragment is a sharp
-/// square of `fragment_px x fragment_px` window pixels, and converts mouse positions to fragments.
+/// square of `fragment_px x fragment_px` logical window pixels (`fragment_px` times the scale
+/// factor physical ones, so a HiDPI screen shows the course's size), and converts mouse positions
+/// to fragments.
 ///
-/// The raster follows the window: [`fit`](Self::fit) resizes it to `drawable size / fragment_px`,
+/// The raster follows the window: [`fit`](Self::fit) resizes it to `drawable size / fragment`,
 /// which is also the one place where a window position becomes a fragment
 /// ([`fragment_at`](Self::fragment_at)), so no exercise flips y by hand.
 pub struct RasterView {
@@ -40,7 +42,7 @@ pub struct RasterView {
 
 impl RasterView {
     /// Loads the quad's shader and creates the (still empty) texture. `fragment_px` is the edge of
-    /// one fragment in physical window pixels ([`DEFAULT_FRAGMENT_PX`](crate::raster::DEFAULT_FRAGMENT_PX)
+    /// one fragment in logical window pixels ([`DEFAULT_FRAGMENT_PX`](crate::raster::DEFAULT_FRAGMENT_PX)
     /// in the labs); 0 is treated as 1.
     pub fn new(ctx: &mut Ctx, fragment_px: u32) -> anyhow::Result<Self> {
         let shader = ctx.load_shader(&SHADER_FILES)?;
@@ -75,19 +77,29 @@ impl RasterView {
         })
     }
 
-    /// Edge of one fragment in physical window pixels.
+    /// Edge of one fragment in logical window pixels.
     pub fn fragment_px(&self) -> u32 {
         self.fragment_px
     }
 
-    /// The raster size that fills the current drawable: `size / fragment_px`, rounded down.
+    /// Edge of one fragment in physical pixels at the context's scale factor (at least 1).
+    pub fn physical_fragment_px(&self, ctx: &Ctx) -> u32 {
+        let px = (f64::from(self.fragment_px) * ctx.scale_factor()).round();
+        if px >= 1.0 && px <= f64::from(u32::MAX) {
+            px as u32
+        } else {
+            1
+        }
+    }
+
+    /// The raster size that fills the current drawable: `size / fragment`, rounded down.
     pub fn raster_size(&self, ctx: &Ctx) -> (u32, u32) {
         let (w, h) = ctx.size();
-        raster_size_for_window(w, h, self.fragment_px)
+        raster_size_for_window(w, h, self.physical_fragment_px(ctx))
     }
 
     /// Resizes `raster` to [`raster_size`](Self::raster_size) if it differs (a new window size, a
-    /// headless `--size`, a HiDPI window). Returns `true` when it did: the raster is then cleared
+    /// headless `--size`, a window moved to a screen of another scale factor). Returns `true` when it did: the raster is then cleared
     /// and the caller redraws its scene, which it keeps in fragment coordinates.
     pub fn fit(&self, ctx: &Ctx, raster: &mut Grafika) -> bool {
         let (w, h) = self.raster_size(ctx);
@@ -116,7 +128,7 @@ impl RasterView {
     /// The fragment under a window position (physical pixels, origin top-left, as in
     /// [`Input`](crate::app::Input)); outside the raster when the position is.
     pub fn fragment_at(&self, ctx: &Ctx, x: f64, y: f64) -> IVec2 {
-        let (fx, fy) = fragment_from_window(x, y, ctx.size().1, self.fragment_px);
+        let (fx, fy) = fragment_from_window(x, y, ctx.size().1, self.physical_fragment_px(ctx));
         IVec2::new(fx, fy)
     }
 
@@ -127,18 +139,19 @@ impl RasterView {
     }
 
     /// Draws `raster` into the screen: re-sends the texture if `raster` changed since the last
-    /// call, then draws the quad over the `width * fragment_px x height * fragment_px` pixels at
+    /// call, then draws the quad over the `width x height` fragments' physical pixels at
     /// the bottom-left, the area [`fragment_at`](Self::fragment_at) maps; the strip narrower than
     /// a fragment at the top or right stays black.
     pub fn draw(&mut self, ctx: &Ctx, raster: &Grafika) {
         self.upload(raster);
         let gl = &self.gl;
         ctx.bind_screen();
+        let fragment = self.physical_fragment_px(ctx);
         let area = Viewport {
             x: 0,
             y: 0,
-            width: pixels(raster.width(), self.fragment_px),
-            height: pixels(raster.height(), self.fragment_px),
+            width: pixels(raster.width(), fragment),
+            height: pixels(raster.height(), fragment),
         };
         // SAFETY: draws with objects created in `new` on this context.
         unsafe {
