@@ -125,6 +125,117 @@ fn key_t_tiles_with_square_viewports() {
     assert_eq!(run.gl_errors(), 0);
 }
 
+/// A triangle of panel NDC positions with their colours.
+type Triangle = [([f32; 2], [f32; 3]); 3];
+
+/// The colour GL interpolates at `p` inside `tri`: the barycentric mix of the vertex colours.
+fn interpolate(tri: Triangle, p: [f32; 2]) -> [f32; 3] {
+    let [(a, ca), (b, cb), (c, cc)] = tri;
+    let cross = |o: [f32; 2], u: [f32; 2], v: [f32; 2]| {
+        (u[0] - o[0]) * (v[1] - o[1]) - (u[1] - o[1]) * (v[0] - o[0])
+    };
+    let area = cross(a, b, c);
+    let (wa, wb) = (cross(p, b, c) / area, cross(a, p, c) / area);
+    let wc = 1.0 - wa - wb;
+    [0, 1, 2].map(|k| wa * ca[k] + wb * cb[k] + wc * cc[k])
+}
+
+/// Key T at 1200 x 300, the tiles worked out here: five squares of 240 in one row, centred, so
+/// 30 pixel rows above and below stay background, and tile i covers x 240 i .. 240 (i + 1),
+/// y 30 .. 270 (origin top-left). Each tile shows its panel, checked at pixels against the vertex
+/// colours interpolated there: 1 the uniform colour, 2 red, green and blue near its corners, 3 its
+/// four triangles at their centroids, 4a the same in each of sixteen quarter-size copies of panel
+/// 3; 4b shows what 4a shows.
+#[test]
+fn key_t_tiles_show_the_panels_centred() {
+    let (w, h) = (1200u32, 300u32);
+    let Some(run) = testing::run::<PrimjerOpenGl>(Some((w, h)), "key t") else {
+        return;
+    };
+    let (side, top) = (240u32, 30u32);
+    let clear = rgb8(CLEAR);
+    for y in (0..top).chain(top + side..h) {
+        for x in 0..w {
+            assert!(
+                near(run.pixel(x, y), clear, 1),
+                "margin ({x}, {y}): {:?}",
+                run.pixel(x, y)
+            );
+        }
+    }
+    // The pixel of tile `i` nearest to a point of its panel given in NDC, and the NDC of that
+    // pixel's centre.
+    let at = |i: u32, nx: f32, ny: f32| {
+        let x = ((side * i) as f32 + (nx + 1.0) / 2.0 * side as f32 - 0.5).round();
+        let y = (top as f32 + (1.0 - ny) / 2.0 * side as f32 - 0.5).round();
+        let centre = [
+            (x + 0.5 - (side * i) as f32) / side as f32 * 2.0 - 1.0,
+            1.0 - (y + 0.5 - top as f32) / side as f32 * 2.0,
+        ];
+        (run.pixel(x as u32, y as u32), centre)
+    };
+    // Tile `i` near `p` (in the panel's NDC, scaled by `scale` about `offset`) shows triangle
+    // `tri` there, its vertex colours interpolated to the pixel's centre.
+    let expect = |i: u32, tri: Triangle, p: [f32; 2], offset: [f32; 2], scale: f32, what: &str| {
+        let (got, centre) = at(i, offset[0] + scale * p[0], offset[1] + scale * p[1]);
+        let local = [0, 1].map(|k| (centre[k] - offset[k]) / scale);
+        let want = interpolate(tri, local);
+        assert!(
+            near(got, rgb8(want), 2),
+            "tile {i} {what} at {local:?}: {got:?}, expected {want:?}"
+        );
+    };
+    let centroid = |tri: Triangle| [0, 1].map(|k| (tri[0].0[k] + tri[1].0[k] + tri[2].0[k]) / 3.0);
+    let (red, green, blue) = ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]);
+    let (cyan, magenta, yellow) = ([0.0, 1.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, 0.0]);
+    let (a, b, c) = ([-1.0, -1.0], [1.0, -1.0], [0.0, 1.0]);
+    let (d, e, f) = ([-0.4, -0.1], [0.4, -0.1], [0.0, -0.9]);
+    let panel1 = [a, b, c].map(|p| (p, PANEL1_COLOR));
+    expect(0, panel1, centroid(panel1), [0.0; 2], 1.0, "panel 1");
+    // Panel 2, near each corner: 6 % of the way from it to the centroid.
+    let panel2 = [(a, red), (b, green), (c, blue)];
+    let middle = centroid(panel2);
+    for (corner, _) in panel2 {
+        let p = [0, 1].map(|k| corner[k] + (middle[k] - corner[k]) * 0.06);
+        expect(1, panel2, p, [0.0; 2], 1.0, "panel 2 corner");
+    }
+    // Panel 3's four triangles (indices 0 5 3, 3 5 4, 5 1 4, 3 4 2).
+    let panel3: [Triangle; 4] = [
+        [(a, red), (f, yellow), (d, cyan)],
+        [(d, cyan), (f, yellow), (e, magenta)],
+        [(f, yellow), (b, green), (e, magenta)],
+        [(d, cyan), (e, magenta), (c, blue)],
+    ];
+    for tri in panel3 {
+        expect(2, tri, centroid(tri), [0.0; 2], 1.0, "panel 3");
+    }
+    // Panel 4a: the copy in cell (j, i) is panel 3 scaled by 1/4 about (j + 0.25, i + 0.25).
+    let steps = [-1.0f32, -0.5, 0.0, 0.5];
+    for i in steps {
+        for j in steps {
+            for tri in panel3 {
+                expect(
+                    3,
+                    tri,
+                    centroid(tri),
+                    [j + 0.25, i + 0.25],
+                    0.25,
+                    "panel 4a copy",
+                );
+            }
+        }
+    }
+    // Panel 4b: what 4a shows, pixel for pixel (up to a rounding step of the colours).
+    for y in top..top + side {
+        for x in 0..side {
+            let (a, b) = (run.pixel(3 * side + x, y), run.pixel(4 * side + x, y));
+            assert_eq!(a == clear, b == clear, "coverage differs at ({x}, {y})");
+            assert!(near(a, b, 2), "({x}, {y}): {a:?} vs {b:?}");
+        }
+    }
+    assert_eq!(run.gl_errors(), 0);
+}
+
 #[test]
 fn golden_image() {
     let Some(run) = testing::run::<PrimjerOpenGl>(Some(SIZE), "") else {

@@ -5,7 +5,7 @@ use std::collections::BTreeSet;
 
 use irg_core::gl::fragment_centre_in_window;
 use irg_core::glam::IVec2;
-use irg_core::raster::{bresenham_float, length_color, ClipRect, Color, DEFAULT_FRAGMENT_PX};
+use irg_core::raster::{bresenham_float, ClipRect, Color, DEFAULT_FRAGMENT_PX};
 use irg_core::testing::{self, assert_golden, TestRun, Tolerance};
 use vjezba1::{LineAlgorithm, LinePlan, Vjezba1, BORDER_COLOR, LINE_COLOR, PENDING_COLOR};
 
@@ -275,32 +275,145 @@ fn integer_bresenham_lights_the_same_fragments() {
     );
 }
 
+/// The colour of every fragment of the raster on screen, indexed `[x][y]`.
+fn all_fragments(run: &TestRun<Vjezba1>, (w, h): (i32, i32)) -> Vec<Vec<Color>> {
+    (0..w)
+        .map(|x| (0..h).map(|y| fragment(run, (x, y))).collect())
+        .collect()
+}
+
+/// `c` laid over `bg` with weight `coverage`, per channel, as 8-bit values.
+fn blend_by_hand(bg: Color, c: Color, coverage: f64) -> [f64; 3] {
+    let mix = |b: u8, f: u8| f64::from(b) + (f64::from(f) - f64::from(b)) * coverage;
+    [mix(bg.r, c.r), mix(bg.g, c.g), mix(bg.b, c.b)]
+}
+
+/// The colour lab 1's length extra asks for, worked out here from its description: the hue ramp
+/// blue, cyan, green, yellow, red at length / (the raster's diagonal).
+fn length_colour_by_hand(a: (i32, i32), b: (i32, i32)) -> Color {
+    let length = f64::from(b.0 - a.0).hypot(f64::from(b.1 - a.1));
+    let diagonal = f64::from(RASTER.0).hypot(f64::from(RASTER.1));
+    let stops = [
+        [0.0, 0.0, 255.0],
+        [0.0, 255.0, 255.0],
+        [0.0, 255.0, 0.0],
+        [255.0, 255.0, 0.0],
+        [255.0, 0.0, 0.0],
+    ];
+    let s = (length / diagonal).min(1.0) * 4.0;
+    let i = (s.floor() as usize).min(3);
+    let f = s - i as f64;
+    let c: Vec<u8> = (0..3)
+        .map(|k| (stops[i][k] + (stops[i + 1][k] - stops[i][k]) * f).round() as u8)
+        .collect();
+    Color::rgb(c[0], c[1], c[2])
+}
+
+/// Key A on the segment (10, 10)-(80, 56) (x-major): in every column x of it the ideal line is at
+/// y* = 10 + (x - 10) 46/70, and a fragment at distance d = |y - y*| < 1 from it gets the colour
+/// blended over the background it had with weight 1 - d (so the two fragments around y* share
+/// the column as 1 - frac and frac); all other fragments keep the background. The background
+/// comes from the same fragments before anything was clicked. With L as well, the blended colour
+/// is the length colour.
 #[test]
-fn antialiasing_blends_and_length_colours_differ() {
-    let Some(mut run) = testing::run::<Vjezba1>(Some(SIZE), &segment_script(&SEGMENTS[..1])) else {
+fn antialiasing_blends_each_column_by_the_distance_to_the_ideal_line() {
+    let Some(mut run) = testing::run::<Vjezba1>(Some(SIZE), "") else {
         return;
     };
-    run.script("key a");
+    let background = all_fragments(&run, RASTER);
+    let ((x0, y0), (x1, y1)) = SEGMENTS[0];
+    run.script(&(segment_script(&SEGMENTS[..1]) + "key a"));
     assert!(run.exercise().antialiased);
-    // Wu's line shares each column between two fragments: partly blue ones appear, and both
-    // endpoints keep full coverage.
-    let partial = (0..97)
-        .flat_map(|x| (0..97).map(move |y| (x, y)))
-        .map(|p| fragment(&run, p))
-        // Blue mixed into the background; the checkerboard's bluish markers are far greyer.
-        .filter(|c| c.b < 230 && c.b > c.r.max(c.g) + 40)
-        .count();
-    assert!(partial > 40, "only {partial} partly covered fragments");
-    assert_eq!(fragment(&run, (10, 10)), LINE_COLOR);
-    assert_eq!(fragment(&run, (80, 56)), LINE_COLOR);
+    let check = |run: &TestRun<Vjezba1>, colour: Color, what: &str| {
+        let shown = all_fragments(run, RASTER);
+        let mut partial = 0;
+        for x in 0..RASTER.0 {
+            for y in 0..RASTER.1 {
+                let coverage = if (x0..=x1).contains(&x) {
+                    let ideal =
+                        f64::from(y0) + f64::from(x - x0) * f64::from(y1 - y0) / f64::from(x1 - x0);
+                    (1.0 - (f64::from(y) - ideal).abs()).max(0.0)
+                } else {
+                    0.0
+                };
+                partial += usize::from(coverage > 0.1 && coverage < 0.9);
+                let bg = background[x as usize][y as usize];
+                let want = blend_by_hand(bg, colour, coverage);
+                let got = shown[x as usize][y as usize];
+                let ok = [got.r, got.g, got.b]
+                    .iter()
+                    .zip(want)
+                    .all(|(&g, w)| (f64::from(g) - w).abs() <= 2.5);
+                assert!(
+                    ok,
+                    "{what}: fragment ({x}, {y}), coverage {coverage:.3} over {bg:?}: {got:?}, expected {want:?}"
+                );
+            }
+        }
+        // The segment is not one where every column happens to be solid.
+        assert!(
+            partial > 40,
+            "{what}: only {partial} partly covered fragments"
+        );
+    };
+    check(&run, LINE_COLOR, "blue");
 
-    run.script("key a; key l");
-    let expected = length_color(IVec2::new(10, 10), IVec2::new(80, 56), 97f32.hypot(97.0));
-    assert_ne!(expected, LINE_COLOR);
+    run.script("key l");
+    let by_length = length_colour_by_hand((x0, y0), (x1, y1));
+    assert_ne!(by_length, LINE_COLOR);
+    check(&run, by_length, "coloured by length");
+
+    // L alone: the Bresenham fragments in the length colour.
+    run.script("key a");
     assert_eq!(
-        fragments_of(&run, expected, RASTER),
-        bresenham((10, 10), (80, 56), None)
+        fragments_of(&run, by_length, RASTER),
+        bresenham((x0, y0), (x1, y1), None)
     );
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Key X: every segment and the pending start point are gone, from the state and from the
+/// picture (which is the empty raster again); with `odsijecanje` on the green border stays.
+#[test]
+fn key_x_deletes_every_segment_and_the_pending_point() {
+    let Some(mut run) = testing::run::<Vjezba1>(Some(SIZE), "") else {
+        return;
+    };
+    let empty = run.image.clone();
+    let drawn = segment_script(&SEGMENTS) + &click_at("click", (30, 46), SIZE.1);
+    run.script(&drawn);
+    assert_eq!(run.exercise().segments.len(), 3);
+    assert_eq!(run.exercise().pending, Some(IVec2::new(30, 46)));
+    assert_eq!(fragments_of(&run, LINE_COLOR, RASTER), expected_lines(None));
+    assert_eq!(
+        fragments_of(&run, PENDING_COLOR, RASTER),
+        Fragments::from([(30, 46)])
+    );
+
+    run.script("key x");
+    assert!(run.exercise().segments.is_empty());
+    assert_eq!(run.exercise().pending, None);
+    assert!(fragments_of(&run, LINE_COLOR, RASTER).is_empty());
+    assert!(fragments_of(&run, PENDING_COLOR, RASTER).is_empty());
+    assert!(run.image == empty, "the raster is not the empty one again");
+
+    // With clipping: the border is all that is left, every fragment of it.
+    run.script(&(drawn + &click_at("rclick", (1, 1), SIZE.1)));
+    assert!(!fragments_of(&run, LINE_COLOR, RASTER).is_empty());
+    run.script("key x");
+    assert!(run.exercise().odsijecanje);
+    let border: Fragments = (24..=71)
+        .flat_map(|i| [(i, 24), (i, 71), (24, i), (71, i)])
+        .collect();
+    assert_eq!(fragments_of(&run, BORDER_COLOR, RASTER), border);
+    assert!(fragments_of(&run, LINE_COLOR, RASTER).is_empty());
+    assert!(fragments_of(&run, PENDING_COLOR, RASTER).is_empty());
+
+    // The next click starts a new segment.
+    run.script(&click_at("click", (40, 40), SIZE.1));
+    assert_eq!(run.exercise().pending, Some(IVec2::new(40, 40)));
+    assert!(run.exercise().segments.is_empty());
+    assert_eq!(run.gl_errors(), 0);
 }
 
 #[test]

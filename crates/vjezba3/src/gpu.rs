@@ -45,6 +45,19 @@ impl DrawMode {
     }
 }
 
+/// One draw call of the triangles as it was made: what `glDrawElements` / `glDrawArrays` got.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DrawCall {
+    /// `glDrawElements` (`true`) or `glDrawArrays` (`false`).
+    pub elements: bool,
+    /// The primitive, `glow::TRIANGLES` or `glow::TRIANGLE_STRIP`.
+    pub primitive: u32,
+    /// How many indices (or, for `glDrawArrays`, vertices) it takes.
+    pub count: i32,
+    /// Byte offset into the element buffer, or the first vertex for `glDrawArrays`.
+    pub offset: i32,
+}
+
 const VEC2_BYTES: usize = std::mem::size_of::<Vec2>();
 const VEC3_BYTES: usize = std::mem::size_of::<Vec3>();
 const INDEX_BYTES: usize = std::mem::size_of::<u32>();
@@ -65,6 +78,7 @@ pub struct Gpu {
     vertices: usize,
     uploads: u32,
     pointer_uploads: u32,
+    last_draw: Option<DrawCall>,
 }
 
 impl Gpu {
@@ -109,6 +123,7 @@ impl Gpu {
                 vertices: 0,
                 uploads: 0,
                 pointer_uploads: 0,
+                last_draw: None,
             })
         }
         .context("creating the buffers of vjezba3")
@@ -122,6 +137,12 @@ impl Gpu {
     /// How many times the pointer vertex alone was rewritten with `glBufferSubData`.
     pub fn pointer_uploads(&self) -> u32 {
         self.pointer_uploads
+    }
+
+    /// The last draw call of [`Gpu::draw_triangles`]; `None` before the first, or when it had
+    /// fewer than three vertices to draw.
+    pub fn last_draw(&self) -> Option<DrawCall> {
+        self.last_draw
     }
 
     /// Byte offset of the strip indices in the element buffer.
@@ -195,28 +216,43 @@ impl Gpu {
     }
 
     /// Draws the triangles in `mode` with the bound program.
-    pub fn draw_triangles(&self, mode: DrawMode) {
+    pub fn draw_triangles(&mut self, mode: DrawMode) {
         let n = self.vertices as i32;
         if n < 3 {
+            self.last_draw = None;
             return;
         }
+        let call = match mode {
+            DrawMode::Triangles => DrawCall {
+                elements: true,
+                primitive: glow::TRIANGLES,
+                count: 3 * (n - 2),
+                offset: 0,
+            },
+            DrawMode::ElementStrip => DrawCall {
+                elements: true,
+                primitive: glow::TRIANGLE_STRIP,
+                count: n,
+                offset: self.strip_offset(),
+            },
+            DrawMode::ArrayStrip => DrawCall {
+                elements: false,
+                primitive: glow::TRIANGLE_STRIP,
+                count: n,
+                offset: 0,
+            },
+        };
         let gl = &self.gl;
         // SAFETY: counts and offsets stay inside the buffers written by `upload`.
         unsafe {
             gl.bind_vertex_array(Some(self.vao));
-            match mode {
-                DrawMode::Triangles => {
-                    gl.draw_elements(glow::TRIANGLES, 3 * (n - 2), glow::UNSIGNED_INT, 0)
-                }
-                DrawMode::ElementStrip => gl.draw_elements(
-                    glow::TRIANGLE_STRIP,
-                    n,
-                    glow::UNSIGNED_INT,
-                    self.strip_offset(),
-                ),
-                DrawMode::ArrayStrip => gl.draw_arrays(glow::TRIANGLE_STRIP, 0, n),
+            if call.elements {
+                gl.draw_elements(call.primitive, call.count, glow::UNSIGNED_INT, call.offset);
+            } else {
+                gl.draw_arrays(call.primitive, call.offset, call.count);
             }
         }
+        self.last_draw = Some(call);
     }
 
     /// Draws the rubber-band triangle (last two clicks and the pointer) with the bound program.

@@ -16,7 +16,7 @@ use irg_core::glam::{Vec2, Vec3, Vec4};
 use irg_core::glow::{self, HasContext};
 
 pub use drawing::Drawing;
-pub use gpu::{DrawMode, Gpu};
+pub use gpu::{DrawCall, DrawMode, Gpu};
 pub use picker::{ColorPicker, INITIAL_COLOR, PALETTE, STEP};
 
 /// Background colour.
@@ -26,9 +26,10 @@ pub const SQUARE_MARGIN: u32 = 10;
 /// Side of the colour square, in pixels.
 pub const SQUARE_SIDE: u32 = 40;
 /// Black frame around the square, so that every colour (also the background's) stands out.
-const SQUARE_FRAME: u32 = 2;
-/// Height of the bar under the square that shows which component `+`/`-` change.
-const BAR_HEIGHT: u32 = 5;
+pub const SQUARE_FRAME: u32 = 2;
+/// Height of the bar under the square (inside its frame) that shows which component `+`/`-`
+/// change.
+pub const BAR_HEIGHT: u32 = 5;
 /// Width of the thick lines, in pixels.
 pub const LINE_WIDTH: f32 = 6.0;
 

@@ -1,8 +1,12 @@
 //! vjezba3 on an offscreen context: the triangles, their colours, the buffers and the extras.
 
 use irg_core::glam::{Vec2, Vec3};
+use irg_core::glow;
 use irg_core::testing::{self, assert_golden, near, rgb8, Tolerance};
-use vjezba3::{DrawMode, Vjezba3, CLEAR, INITIAL_COLOR, PALETTE};
+use vjezba3::{
+    DrawCall, DrawMode, Vjezba3, BAR_HEIGHT, CLEAR, INITIAL_COLOR, LINE_WIDTH, PALETTE,
+    SQUARE_FRAME, SQUARE_MARGIN, SQUARE_SIDE,
+};
 
 const SIZE: (u32, u32) = (800, 600);
 
@@ -143,6 +147,43 @@ fn clicks_map_to_ndc_for_any_window_size() {
     assert!(near(color_at(&run, c), rgb8(INITIAL_COLOR.into()), 2));
 }
 
+/// The triangles a draw call really draws, as sorted vertex triples: the indices it reads from
+/// the element buffer read back from the GPU (or, for `glDrawArrays`, the vertex numbers it
+/// walks), grouped by the primitive's rule (`GL_TRIANGLES` three at a time, `GL_TRIANGLE_STRIP`
+/// every window of three).
+fn triangles_drawn(call: DrawCall, elements: &[u32]) -> Vec<[u32; 3]> {
+    let count = call.count as usize;
+    let vertices: Vec<u32> = if call.elements {
+        assert_eq!(call.offset % 4, 0, "offset of a u32 index");
+        let first = call.offset as usize / 4;
+        assert!(
+            first + count <= elements.len(),
+            "{call:?} reads past the buffer"
+        );
+        elements[first..first + count].to_vec()
+    } else {
+        (call.offset as u32..).take(count).collect()
+    };
+    let triples: Vec<[u32; 3]> = match call.primitive {
+        glow::TRIANGLES => vertices
+            .chunks_exact(3)
+            .map(|t| [t[0], t[1], t[2]])
+            .collect(),
+        glow::TRIANGLE_STRIP => vertices.windows(3).map(|t| [t[0], t[1], t[2]]).collect(),
+        other => panic!("unexpected primitive {other:#x}"),
+    };
+    triples
+        .into_iter()
+        .map(|mut t| {
+            t.sort_unstable();
+            t
+        })
+        .collect()
+}
+
+/// Key S: each mode makes the GL call it names (primitive, element or array, count, offset), and
+/// what that call reads from the buffers on the GPU is exactly the three clicked triangles
+/// (0 1 2, 1 2 3, 2 3 4), nothing more; the pictures are the same.
 #[test]
 fn strip_modes_draw_the_same_triangles() {
     let Some(mut run) = testing::run::<Vjezba3>(Some(SIZE), FIVE_CLICKS) else {
@@ -154,13 +195,39 @@ fn strip_modes_draw_the_same_triangles() {
         plain.pixels().filter(|p| p.0 != blank).count() > 50_000,
         "the triangles are drawn"
     );
-    for mode in [DrawMode::ElementStrip, DrawMode::ArrayStrip] {
-        run.script("key s");
+    let clicked = vec![[0, 1, 2], [1, 2, 3], [2, 3, 4]];
+    // Five clicks: 9 triangle indices (36 bytes) come before the strip's 5.
+    let expected_calls = [
+        (DrawMode::Triangles, true, glow::TRIANGLES, 9, 0),
+        (DrawMode::ElementStrip, true, glow::TRIANGLE_STRIP, 5, 36),
+        (DrawMode::ArrayStrip, false, glow::TRIANGLE_STRIP, 5, 0),
+    ];
+    for (i, &(mode, elements, primitive, count, offset)) in expected_calls.iter().enumerate() {
+        if i > 0 {
+            run.script("key s");
+        }
         assert_eq!(run.exercise().mode, mode);
+        let call = run.exercise().gpu().last_draw().expect("a draw call");
+        assert_eq!(
+            call,
+            DrawCall {
+                elements,
+                primitive,
+                count,
+                offset
+            },
+            "{mode:?}"
+        );
+        let on_gpu = run.exercise().gpu().read_elements();
+        assert_eq!(triangles_drawn(call, &on_gpu), clicked, "{mode:?}");
         assert_golden_free_equal(&plain, &run.image, mode);
     }
     run.script("key s");
     assert_eq!(run.exercise().mode, DrawMode::Triangles);
+    assert_eq!(
+        run.exercise().gpu().last_draw().map(|c| c.primitive),
+        Some(glow::TRIANGLES)
+    );
     assert_eq!(run.gl_errors(), 0);
 }
 
@@ -249,25 +316,226 @@ fn thick_black_lines_join_the_points_in_order() {
     assert_eq!(run.gl_errors(), 0);
 }
 
+/// What triangles.vert makes of a vertex colour at time `t` with T on, written out here:
+/// 0.5 + 0.5 cos(t (1, 1.3, 1.7) + 2 pi c) per channel.
+fn animated(c: Vec3, t: f32) -> Vec3 {
+    let speed = [1.0f64, 1.3, 1.7];
+    let channel = |k: usize| {
+        (0.5 + 0.5 * (f64::from(t) * speed[k] + std::f64::consts::TAU * f64::from(c[k])).cos())
+            as f32
+    };
+    Vec3::new(channel(0), channel(1), channel(2))
+}
+
+/// Key T: at two times (the `u_time` the frame was drawn with is the run's clock), the solid red
+/// triangle's centroid has the shader's formula applied to red, and triangle 1's centroid (two
+/// red vertices, one green) the mean of the formula applied to its vertices; T off brings the
+/// clicked colours back.
 #[test]
-fn time_and_frag_coord_change_the_colours() {
+fn key_t_cycles_vertex_colours_by_the_time() {
     let Some(mut run) = testing::run::<Vjezba3>(Some(SIZE), FIVE_CLICKS) else {
         return;
     };
-    let centroid = run.exercise().drawing().centroid(0).expect("a triangle");
-    let red = color_at(&run, centroid);
-    run.script("key t; frames 30");
-    let at_half_second = color_at(&run, centroid);
-    run.script("frames 30");
-    let at_one_second = color_at(&run, centroid);
-    assert!(!near(at_half_second, red, 10) && !near(at_half_second, at_one_second, 10));
-    run.script("key t; key f");
-    // Two points of the same solid red triangle now differ, by their window positions.
-    let (a, b) = (
-        color_at(&run, centroid),
-        color_at(&run, centroid + Vec2::new(0.05, -0.1)),
+    let d = run.exercise().drawing().clone();
+    let (red, green) = (PALETTE[0], PALETTE[1]);
+    let mut seen = Vec::new();
+    for script in ["key t; frames 30", "frames 47"] {
+        run.script(script);
+        assert!(run.exercise().animate);
+        let t = run.run.ctx().time();
+        let solid = animated(red, t);
+        let mixed = (2.0 * animated(red, t) + animated(green, t)) / 3.0;
+        for (i, want) in [(0, solid), (1, mixed)] {
+            let got = color_at(&run, d.centroid(i).unwrap());
+            assert!(
+                near(got, rgb8(want.into()), 3),
+                "t = {t}: triangle {i} {got:?}, expected {want}"
+            );
+        }
+        seen.push(color_at(&run, d.centroid(0).unwrap()));
+    }
+    // The two times are far enough apart to tell the formula from a constant.
+    assert!(!near(seen[0], seen[1], 20), "{seen:?}");
+    run.script("key t");
+    assert!(near(
+        color_at(&run, d.centroid(0).unwrap()),
+        rgb8(red.into()),
+        1
+    ));
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Key F: inside the solid red triangle each pixel is half red and half (x, y, 1 - x) of its
+/// window position, x and y from 0 to 1 with the origin bottom-left (gl_FragCoord at the pixel's
+/// centre divided by the window size), as triangles.frag says.
+#[test]
+fn key_f_colours_by_the_window_position() {
+    let Some(mut run) = testing::run::<Vjezba3>(Some(SIZE), FIVE_CLICKS) else {
+        return;
+    };
+    run.script("key f");
+    assert!(run.exercise().frag_coord);
+    let red = PALETTE[0];
+    let (w, h) = (SIZE.0 as f32, SIZE.1 as f32);
+    // Pixels (origin top-left) inside triangle 0: (100, 500), (250, 150), (400, 500).
+    for (x, y) in [
+        (250, 383),
+        (200, 450),
+        (300, 450),
+        (250, 250),
+        (130, 495),
+        (390, 495),
+    ] {
+        let fx = (x as f32 + 0.5) / w;
+        let fy = (h - y as f32 - 0.5) / h;
+        let want = 0.5 * red + 0.5 * Vec3::new(fx, fy, 1.0 - fx);
+        let got = run.pixel(x, y);
+        assert!(
+            near(got, rgb8(want.into()), 2),
+            "({x}, {y}): {got:?}, expected {want}"
+        );
+    }
+    run.script("key f");
+    assert!(near(run.pixel(250, 250), rgb8(red.into()), 1));
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// The bar under the colour square shows the component + and - change, in its primary colour,
+/// across the square's width inside the black frame.
+#[test]
+fn the_bar_shows_the_selected_component() {
+    let Some(mut run) = testing::run::<Vjezba3>(Some(SIZE), "") else {
+        return;
+    };
+    // The bar's rows, between the frame's rows under the square and at the bottom.
+    let bar_top = SQUARE_MARGIN + SQUARE_SIDE + SQUARE_FRAME;
+    let bar_y = bar_top + BAR_HEIGHT / 2;
+    let (left, right) = (SQUARE_MARGIN, SQUARE_MARGIN + SQUARE_SIDE - 1);
+    let black = [0, 0, 0, 255];
+    for (script, want) in [
+        ("", [255, 0, 0, 255]),
+        ("key g", [0, 255, 0, 255]),
+        ("key b", [0, 0, 255, 255]),
+        ("key r", [255, 0, 0, 255]),
+    ] {
+        run.script(script);
+        for x in [left, left + SQUARE_SIDE / 2, right] {
+            assert!(
+                near(run.pixel(x, bar_y), want, 1),
+                "`{script}` ({x}, {bar_y}): {:?}",
+                run.pixel(x, bar_y)
+            );
+        }
+        // The frame around it, and the square keeps the colour.
+        assert!(near(run.pixel(left - 1, bar_y), black, 1));
+        assert!(near(run.pixel(right + 1, bar_y), black, 1));
+        assert!(near(run.pixel(left + 5, bar_top - 1), black, 1));
+        assert!(near(run.pixel(left + 5, bar_top + BAR_HEIGHT), black, 1));
+        let (cx, cy) = Vjezba3::square_centre();
+        assert!(near(run.pixel(cx, cy), rgb8(INITIAL_COLOR.into()), 1));
+    }
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Length of the run of black pixels through `(x, y)` along `(dx, dy)`.
+fn black_run(run: &testing::TestRun<Vjezba3>, (x, y): (u32, u32), (dx, dy): (i32, i32)) -> u32 {
+    let black = |x: i32, y: i32| near(run.pixel(x as u32, y as u32), [0, 0, 0, 255], 10);
+    assert!(black(x as i32, y as i32), "({x}, {y}) is not on the line");
+    let mut n = 1;
+    for sign in [-1, 1] {
+        let (mut px, mut py) = (x as i32 + sign * dx, y as i32 + sign * dy);
+        while black(px, py) {
+            n += 1;
+            px += sign * dx;
+            py += sign * dy;
+        }
+    }
+    n
+}
+
+/// Key L: the lines are LINE_WIDTH pixels wide across a horizontal and a vertical segment (in a
+/// window that is not square, so NDC units differ along x and y) and LINE_WIDTH * sqrt(2) along
+/// a row across a 45-degree segment.
+#[test]
+fn thick_lines_are_line_width_pixels_wide() {
+    let script = "key l; click 100 300; click 700 300; click 700 100; click 300 500";
+    let Some(run) = testing::run::<Vjezba3>(Some(SIZE), script) else {
+        return;
+    };
+    let horizontal = black_run(&run, (400, 300), (0, 1));
+    let vertical = black_run(&run, (700, 200), (1, 0));
+    // The segment (700, 100)-(300, 500) passes (400, 400).
+    let diagonal = black_run(&run, (400, 400), (1, 0));
+    for (what, got, want) in [
+        ("horizontal", horizontal, LINE_WIDTH),
+        ("vertical", vertical, LINE_WIDTH),
+        (
+            "45 degrees, along a row",
+            diagonal,
+            LINE_WIDTH * 2f32.sqrt(),
+        ),
+    ] {
+        assert!(
+            (got as f32 - want).abs() <= 1.0,
+            "{what}: {got} px, expected {want}"
+        );
+    }
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Backspace removes the last vertex and the triangle it closed, from the model, from the element
+/// buffer on the GPU and from the picture; C removes everything. On an empty drawing neither
+/// sends anything.
+#[test]
+fn backspace_and_c_remove_vertices() {
+    let Some(mut run) = testing::run::<Vjezba3>(Some(SIZE), FIVE_CLICKS) else {
+        return;
+    };
+    let removed = run.exercise().drawing().centroid(2).unwrap();
+    let kept = run.exercise().drawing().centroid(1).unwrap();
+    let kept_colour = color_at(&run, kept);
+    let clear = rgb8(CLEAR);
+    assert!(!near(color_at(&run, removed), clear, 10));
+    let uploads = run.exercise().gpu().uploads();
+
+    run.script("key backspace");
+    let d = run.exercise().drawing();
+    assert_eq!((d.len(), d.triangle_count()), (4, 2));
+    assert_eq!(d.indices(), &[0, 1, 2, 1, 2, 3]);
+    assert_eq!(
+        d.colors(),
+        &[PALETTE[0], PALETTE[0], PALETTE[0], PALETTE[1]]
     );
-    assert!(!near(a, red, 10) && !near(a, b, 5), "{a:?} {b:?}");
+    assert!(
+        near(color_at(&run, removed), clear, 1),
+        "{:?}",
+        color_at(&run, removed)
+    );
+    assert!(near(color_at(&run, kept), kept_colour, 1));
+    // Triangles, the strip 0..4, the rubber band (2, 3, pointer slot 4).
+    assert_eq!(
+        run.exercise().gpu().read_elements(),
+        vec![0, 1, 2, 1, 2, 3, 0, 1, 2, 3, 2, 3, 4]
+    );
+    assert_eq!(run.exercise().gpu().uploads(), uploads + 1);
+
+    run.script("key c");
+    let d = run.exercise().drawing();
+    assert!(d.is_empty() && d.triangle_count() == 0 && d.indices().is_empty());
+    // Everything but the colour square in its corner is background.
+    let corner = SQUARE_MARGIN + SQUARE_SIDE + BAR_HEIGHT + 2 * SQUARE_FRAME;
+    let drawn = run
+        .image
+        .enumerate_pixels()
+        .filter(|&(x, y, p)| (x >= corner || y >= corner) && !near(p.0, clear, 1))
+        .count();
+    assert_eq!(drawn, 0, "pixels left outside the colour square");
+    assert!(run.exercise().gpu().read_elements().is_empty());
+    assert_eq!(run.exercise().gpu().last_draw(), None);
+    assert_eq!(run.exercise().gpu().uploads(), uploads + 2);
+
+    run.script("key backspace; key c; frames 2");
+    assert_eq!(run.exercise().gpu().uploads(), uploads + 2);
     assert_eq!(run.gl_errors(), 0);
 }
 
