@@ -21,16 +21,17 @@ pub use picker::{ColorPicker, INITIAL_COLOR, PALETTE, STEP};
 
 /// Background colour.
 pub const CLEAR: [f32; 3] = [0.9, 0.9, 0.88];
-/// Distance of the colour square from the top-left corner, in pixels.
+/// Distance of the colour square from the top-left corner, in logical pixels (as are the sizes
+/// below: on a HiDPI screen they are multiplied by the scale factor).
 pub const SQUARE_MARGIN: u32 = 10;
-/// Side of the colour square, in pixels.
+/// Side of the colour square.
 pub const SQUARE_SIDE: u32 = 40;
 /// Black frame around the square, so that every colour (also the background's) stands out.
 pub const SQUARE_FRAME: u32 = 2;
 /// Height of the bar under the square (inside its frame) that shows which component `+`/`-`
 /// change.
 pub const BAR_HEIGHT: u32 = 5;
-/// Width of the thick lines, in pixels.
+/// Width of the thick lines, in logical pixels.
 pub const LINE_WIDTH: f32 = 6.0;
 
 /// The exercise: the model, the switches of the extra tasks, and the GL side.
@@ -79,7 +80,7 @@ impl Vjezba3 {
         &self.gpu
     }
 
-    /// The centre of the colour square in window pixels (origin top-left).
+    /// The centre of the colour square in logical window pixels (origin top-left).
     pub fn square_centre() -> (u32, u32) {
         let c = SQUARE_MARGIN + SQUARE_SIDE / 2;
         (c, c)
@@ -133,18 +134,24 @@ impl Vjezba3 {
 
     /// Draws the colour square: a black frame, the colour, and under it a bar in the selected
     /// component's primary colour, each with `glDrawArrays` + `GL_TRIANGLES` and a uniform colour.
-    fn draw_square(&self, size: (u32, u32)) {
-        let (m, s, f) = (SQUARE_MARGIN, SQUARE_SIDE, SQUARE_FRAME);
+    fn draw_square(&self, size: (u32, u32), scale_factor: f64) {
+        let px = |logical: u32| (f64::from(logical) * scale_factor).round() as u32;
+        let (m, s, f, bar) = (
+            px(SQUARE_MARGIN),
+            px(SQUARE_SIDE),
+            px(SQUARE_FRAME),
+            px(BAR_HEIGHT),
+        );
         let mut component = Vec3::ZERO;
         component[self.picker.component] = 1.0;
         let parts = [
             (
-                ndc_rect(size, m - f, m - f, m + s + f, m + s + BAR_HEIGHT + 2 * f),
+                ndc_rect(size, m - f, m - f, m + s + f, m + s + bar + 2 * f),
                 Vec3::ZERO,
             ),
             (ndc_rect(size, m, m, m + s, m + s), self.picker.color),
             (
-                ndc_rect(size, m, m + s + f, m + s, m + s + f + BAR_HEIGHT),
+                ndc_rect(size, m, m + s + f, m + s, m + s + f + bar),
                 component,
             ),
         ];
@@ -253,11 +260,12 @@ impl Exercise for Vjezba3 {
         if self.lines {
             self.thick_lines.bind();
             self.thick_lines.set_vec2("u_viewport", viewport);
-            self.thick_lines.set_f32("u_width", LINE_WIDTH);
+            let width = LINE_WIDTH * ctx.scale_factor() as f32;
+            self.thick_lines.set_f32("u_width", width);
             self.thick_lines.set_vec3("u_color", Vec3::ZERO);
             self.gpu.draw_line_strip();
         }
-        self.draw_square(size);
+        self.draw_square(size, ctx.scale_factor());
     }
 }
 
