@@ -120,16 +120,22 @@ fn each_key_moves_along_the_manuals_local_axis() {
         );
     }
 
+    // Mouse down by 40 px: a turn by -40 * sensitivity about the camera's own x axis (right), so
+    // the view tilts down (right-hand rule about right).
     run.script("key r; key tab; mouse 0 40");
+    let sensitivity = run.exercise().scene.controls.sensitivity;
     let t = run.exercise().scene.camera.transform;
     assert!(
         (t.right() - start.right()).length() < 1e-5,
         "up/down must turn about local x"
     );
+    let expected = Quat::from_axis_angle(start.right(), -40.0 * sensitivity) * start.forward();
     assert!(
-        t.forward().dot(start.forward()) < 1.0 - 1e-4,
-        "up/down turned nothing"
+        (t.forward() - expected).length() < 1e-5,
+        "mouse down 40: forward {} vs {expected}",
+        t.forward()
     );
+    assert!(t.forward().y < start.forward().y, "mouse down looks down");
     run.script("key r; mouse 40 0");
     let t = run.exercise().scene.camera.transform;
     assert!(
@@ -220,12 +226,235 @@ fn objects_can_be_steered_and_the_camera_reset() {
     let expected = placed.position + placed.right() * scene.controls.speed * 0.5;
     let got = scene.renderer.objects[1].transform.position;
     assert!((got - expected).length() < 1e-4, "{got} vs {expected}");
+    assert_eq!(
+        scene.renderer.objects[0].transform,
+        vjezba5a::lab5_placements()[0].0,
+        "object 1 stays"
+    );
     check_picture(&run).unwrap();
 
     run.script("key 0; down s; frames 10; up s");
     assert_ne!(run.exercise().scene.camera, Camera::default());
     run.script("key r");
     assert_eq!(run.exercise().scene.camera, Camera::default());
+}
+
+/// The middle mouse button toggles the capture exactly as Tab does: captured, mouse motion turns
+/// the camera (by dx * sensitivity about world y); clicked again, released, and motion turns nothing.
+#[test]
+fn middle_click_captures_and_releases_the_mouse() {
+    let Some(mut run) = testing::run::<Vjezba5a>(Some(SIZE), "mclick 100 100") else {
+        return;
+    };
+    assert!(
+        run.exercise().scene.controls.captured,
+        "middle click captures"
+    );
+    let start = Camera::default().transform;
+    run.script("mouse 60 0");
+    let scene = &run.exercise().scene;
+    let turned =
+        Quat::from_axis_angle(Vec3::Y, -60.0 * scene.controls.sensitivity) * start.forward();
+    let forward = scene.camera.transform.forward();
+    assert!((forward - turned).length() < 1e-5, "{forward} vs {turned}");
+    run.script("mclick 100 100");
+    assert!(
+        !run.exercise().scene.controls.captured,
+        "middle click again releases"
+    );
+    run.script("mouse 60 30");
+    let forward = run.exercise().scene.camera.transform.forward();
+    assert!(
+        (forward - turned).length() < 1e-5,
+        "released, the mouse turns nothing"
+    );
+    // Tab and the middle button share one switch: Tab after a middle click releases.
+    run.script("mclick 10 10; key tab");
+    assert!(!run.exercise().scene.controls.captured);
+    check_picture(&run).unwrap();
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Key 1 selects object 1 (index 0): D then moves it along its own x by speed * 0.5 s while
+/// object 2 and the camera stay; key 0 gives the controls back to the camera (S moves it back
+/// along its local +z) and the objects stay.
+#[test]
+fn key_1_steers_object_1_and_key_0_the_camera() {
+    let Some(mut run) = testing::run::<Vjezba5a>(Some(SIZE), "key 1; down d; frames 30; up d")
+    else {
+        return;
+    };
+    let placements = vjezba5a::lab5_placements();
+    let scene = &run.exercise().scene;
+    assert_eq!(scene.selected, Selection::Object(0));
+    let speed = scene.controls.speed;
+    let placed = placements[0].0;
+    let expected = placed.position + placed.right() * speed * 0.5;
+    let got = scene.renderer.objects[0].transform.position;
+    assert!(
+        (got - expected).length() < 1e-4,
+        "object 1 at {got}, expected {expected}"
+    );
+    assert_eq!(
+        scene.renderer.objects[0].transform.orientation,
+        placed.orientation
+    );
+    assert_eq!(
+        scene.renderer.objects[1].transform, placements[1].0,
+        "object 2 stays"
+    );
+    assert_eq!(scene.camera, Camera::default(), "the camera stays");
+    check_picture(&run).unwrap();
+
+    let moved = run.exercise().scene.renderer.objects[0].transform;
+    run.script("key 0; down s; frames 30; up s");
+    let scene = &run.exercise().scene;
+    assert_eq!(scene.selected, Selection::Camera);
+    let start = Camera::default().transform;
+    let expected = start.position - start.forward() * speed * 0.5;
+    let got = scene.camera.transform.position;
+    assert!(
+        (got - expected).length() < 1e-4,
+        "camera at {got}, expected {expected}"
+    );
+    assert_eq!(scene.renderer.objects[0].transform, moved);
+    assert_eq!(scene.renderer.objects[1].transform, placements[1].0);
+    check_picture(&run).unwrap();
+}
+
+/// Whether a pixel of the 3x3 block around `p` has the colour `which` picks (an axis is a pure
+/// red, green or blue line; the wires are amber and light blue, which none of these matches).
+fn axis_colour_near(
+    run: &testing::TestRun<Vjezba5a>,
+    p: irg_core::glam::Vec2,
+    which: usize,
+) -> bool {
+    let (cx, cy) = (p.x.floor() as i32, p.y.floor() as i32);
+    let (w, h) = run.image.dimensions();
+    (-1..=1).any(|dy| {
+        (-1..=1).any(|dx| {
+            let (x, y) = (cx + dx, cy + dy);
+            if x < 0 || y < 0 || x >= w as i32 || y >= h as i32 {
+                return false;
+            }
+            let c = run.pixel(x as u32, y as u32);
+            (0..3).all(|k| if k == which { c[k] > 150 } else { c[k] < 60 })
+        })
+    })
+}
+
+/// Key X: the global axes, 2.5 long, x red, y green, z blue: each colour is where (2, 0, 0),
+/// (0, 2, 0), (0, 0, 2) project (outside the cube's wires), and X again removes all three.
+#[test]
+fn key_x_draws_the_global_axes_in_their_colours() {
+    let Some(mut run) = testing::run::<Vjezba5a>(Some(SIZE), "key x") else {
+        return;
+    };
+    assert!(run.exercise().scene.show_axes);
+    let size = run.image.dimensions();
+    // The default camera and view volume, built here: lookAt((3,4,1), 0, y), ±0.5 high at near 1.
+    let view = irg_core::glam::Mat4::look_at_rh(Vec3::new(3.0, 4.0, 1.0), Vec3::ZERO, Vec3::Y);
+    let aspect = size.0 as f32 / size.1 as f32;
+    let projection =
+        irg_core::glam::Mat4::frustum_rh_gl(-0.5 * aspect, 0.5 * aspect, -0.5, 0.5, 1.0, 100.0);
+    let ends: Vec<_> = [Vec3::X, Vec3::Y, Vec3::Z]
+        .iter()
+        .map(|a| to_image(projection * view, *a * 2.0, size).unwrap())
+        .collect();
+    for (k, p) in ends.iter().enumerate() {
+        assert!(
+            axis_colour_near(&run, *p, k),
+            "axis {k}: not its colour near {p}"
+        );
+    }
+    run.script("key x");
+    assert!(!run.exercise().scene.show_axes);
+    for (k, p) in ends.iter().enumerate() {
+        assert!(
+            !axis_colour_near(&run, *p, k),
+            "axis {k} still drawn near {p}"
+        );
+    }
+    check_picture(&run).unwrap();
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Key L: every object's local axes, 1.5 long, through its own model matrix: red, green, blue
+/// where its local (1.4, 0, 0), (0, 1.4, 0), (0, 0, 1.4) land (the world point computed here from
+/// the placement: position + orientation · (scale · local)), nothing of that colour beyond the
+/// end at local 1.8 of object 1, and L again removes them.
+#[test]
+fn key_l_draws_each_objects_local_axes() {
+    let Some(mut run) = testing::run::<Vjezba5a>(Some(SIZE), "key l") else {
+        return;
+    };
+    assert!(run.exercise().scene.show_local_axes);
+    let size = run.image.dimensions();
+    let (view, projection) = run.exercise().view_projection(size);
+    let vp = projection * view;
+    let placements = vjezba5a::lab5_placements();
+    let world = |object: usize, local: Vec3| {
+        let t = placements[object].0;
+        t.position + t.orientation * (t.scale * local)
+    };
+    let mut points = Vec::new();
+    for object in 0..2 {
+        for (k, axis) in [Vec3::X, Vec3::Y, Vec3::Z].into_iter().enumerate() {
+            let p = to_image(vp, world(object, axis * 1.4), size).unwrap();
+            points.push((object, k, p));
+            assert!(
+                axis_colour_near(&run, p, k),
+                "object {}, local axis {k}: not its colour near {p}",
+                object + 1
+            );
+        }
+    }
+    for (k, axis) in [Vec3::X, Vec3::Y, Vec3::Z].into_iter().enumerate() {
+        let beyond = to_image(vp, world(0, axis * 1.8), size).unwrap();
+        assert!(
+            !axis_colour_near(&run, beyond, k),
+            "local axis {k} longer than 1.5"
+        );
+    }
+    run.script("key l");
+    assert!(!run.exercise().scene.show_local_axes);
+    for (object, k, p) in points {
+        assert!(
+            !axis_colour_near(&run, p, k),
+            "object {}, local axis {k} still drawn near {p}",
+            object + 1
+        );
+    }
+    check_picture(&run).unwrap();
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Key H: every object switches to the robot head (one mesh for all, thousands of triangles) and
+/// the wires lie exactly on the CPU projection of the head's edges; H again brings the cube back.
+#[test]
+fn key_h_draws_the_robot_head_for_every_object() {
+    let Some(mut run) = testing::run::<Vjezba5a>(Some(SIZE), "key h") else {
+        return;
+    };
+    let scene = &run.exercise().scene;
+    assert!(scene.showing_head());
+    let head = scene.renderer.objects[0].mesh;
+    assert!(
+        scene.renderer.objects.iter().all(|o| o.mesh == head),
+        "every object uses the head"
+    );
+    assert!(scene.renderer.mesh(head).triangle_count() > 1000);
+    check_picture(&run).unwrap();
+    run.script("key h");
+    let scene = &run.exercise().scene;
+    assert!(!scene.showing_head());
+    assert!(scene
+        .renderer
+        .objects
+        .iter()
+        .all(|o| scene.renderer.mesh(o.mesh).positions().len() == 8));
+    check_picture(&run).unwrap();
+    assert_eq!(run.gl_errors(), 0);
 }
 
 #[test]

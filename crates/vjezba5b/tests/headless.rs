@@ -1,9 +1,9 @@
 //! vjezba5b: its own matrices against the manual's tables of chapter 5.2.2, the same picture as
 //! vjezba5a, and figure 5.2b on key Z.
 
-use irg_core::glam::{Mat4, Vec3};
+use irg_core::glam::{Mat4, Vec2, Vec3};
 use irg_core::testing::{self, assert_golden, compare, rgb8, Tolerance};
-use vjezba5a::check::{compare_wires, scene_segments, Picture};
+use vjezba5a::check::{compare_wires, is_wire, scene_segments, wire_near, Picture};
 use vjezba5a::{MatrixSource, Vjezba5a, CLEAR, DROP_Z};
 use vjezba5b::Vjezba5b;
 
@@ -154,6 +154,72 @@ fn key_z_shows_figure_5_2b() {
     run.script("key z");
     assert!(!run.exercise().drop_z);
     assert!(compare(&dropped, &run.image, Tolerance::default()).is_err());
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Key Z twice: back to figure 5.2c, the wires again exactly on the cube's edges projected by
+/// glam's lookAt((3,4,1), 0, y) and the ±0.5 frustum at near 1 (square window), built here.
+#[test]
+fn key_z_twice_returns_to_figure_5_2c() {
+    let Some(mut run) = testing::run::<Vjezba5b>(Some((240, 240)), "key z; key z") else {
+        return;
+    };
+    assert!(!run.exercise().drop_z);
+    let size = (240, 240);
+    let view = Mat4::look_at_rh(Vec3::new(3.0, 4.0, 1.0), Vec3::ZERO, Vec3::Y);
+    let projection = Mat4::frustum_rh_gl(-0.5, 0.5, -0.5, 0.5, 1.0, 100.0);
+    let (v, p) = run.exercise().view_projection(size);
+    assert!(v.abs_diff_eq(view, 1e-5) && p.abs_diff_eq(projection, 1e-5));
+    let segments = scene_segments(&run.exercise().scene, view, projection, size);
+    let picture = Picture::new(size.0, size.1, run.image.as_raw());
+    compare_wires(&picture, &segments, rgb8(CLEAR), 1.5).unwrap();
+    // And Z once more is 5.2b again: the check above can fail.
+    run.script("key z");
+    let picture = Picture::new(size.0, size.1, run.image.as_raw());
+    assert!(compare_wires(&picture, &segments, rgb8(CLEAR), 1.5).is_err());
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Key R with the own matrices (`math::look_at`, `math::frustum`), in the default 900x600 window:
+/// the matrices equal glam's `look_at_rh((3,4,1), 0, y)` and `frustum_rh_gl(-0.5, 0.5, -0.5, 0.5,
+/// 1, 100)`, the cube's eight corners land where the x and y of the manual's second table put them
+/// in the centred 600x600 square, nothing is drawn outside it, and the wires lie on the edges
+/// projected by glam's matrices through that square.
+#[test]
+fn key_r_draws_the_manuals_figure_5_2c_in_a_square() {
+    let Some(run) = testing::run::<Vjezba5b>(None, "key r") else {
+        return;
+    };
+    let size = run.image.dimensions();
+    assert_eq!(size, (900, 600));
+    let scene = &run.exercise().scene;
+    assert_eq!(scene.matrices, MatrixSource::Own);
+    assert!(scene.manual_check());
+    assert_eq!(scene.viewport(size), [150, 0, 600, 600]);
+    let view = Mat4::look_at_rh(Vec3::new(3.0, 4.0, 1.0), Vec3::ZERO, Vec3::Y);
+    let projection = Mat4::frustum_rh_gl(-0.5, 0.5, -0.5, 0.5, 1.0, 100.0);
+    let (v, p) = run.exercise().view_projection(size);
+    assert!(v.abs_diff_eq(view, 1e-5), "{v} vs {view}");
+    assert!(p.abs_diff_eq(projection, 1e-5), "{p} vs {projection}");
+    let picture = Picture::new(size.0, size.1, run.image.as_raw());
+    for (_, [x, y, _]) in PROJECTION_TABLE {
+        // Through the viewport by hand: x from 150 over 600 pixels, y from the top over 600.
+        let p = Vec2::new(150.0 + (x + 1.0) * 300.0, (1.0 - y) * 300.0);
+        assert!(
+            wire_near(&picture, p, 1, rgb8(CLEAR)),
+            "no cube corner drawn at the manual's ({x}, {y}) = pixel {p}"
+        );
+    }
+    for y in 0..size.1 {
+        for x in (0..150).chain(750..900) {
+            assert!(
+                !is_wire(&picture, x, y, rgb8(CLEAR)),
+                "drawn outside the square at ({x}, {y})"
+            );
+        }
+    }
+    let segments = scene_segments(scene, view, projection, size);
+    compare_wires(&picture, &segments, rgb8(CLEAR), 1.5).unwrap();
     assert_eq!(run.gl_errors(), 0);
 }
 

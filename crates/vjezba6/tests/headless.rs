@@ -3,13 +3,13 @@
 //! of front faces are drawn, those only back faces have are not.
 
 use irg_core::geometry::front_faces;
-use irg_core::glam::{Vec2, Vec3, Vec4};
+use irg_core::glam::{Mat4, Vec2, Vec3, Vec4};
 use irg_core::glow::{self, HasContext};
 use irg_core::scene::Camera;
 use irg_core::testing::{self, assert_golden, compare, rgb8, TestRun, Tolerance};
 use vjezba5a::check::{
-    compare_wires, coverage, distance_to_segments, project_edges, triangles, unique_edges,
-    wire_near, Picture,
+    compare_wires, coverage, distance_to_segments, project_edges, scene_segments, triangles,
+    unique_edges, wire_near, Picture,
 };
 use vjezba5a::CLEAR;
 use vjezba6::{Culling, Vjezba6};
@@ -175,6 +175,163 @@ fn opengl_culling_draws_the_same_edges() {
     assert_eq!(run.gl_errors(), 0);
 }
 
+/// The default camera and view volume of lab 5, built here: lookAt((3,4,1), 0, y), ±0.5 high at
+/// near 1, the width following the aspect of `size`.
+fn default_view_projection(size: (u32, u32)) -> Mat4 {
+    let aspect = size.0 as f32 / size.1 as f32;
+    Mat4::frustum_rh_gl(-0.5 * aspect, 0.5 * aspect, -0.5, 0.5, 1.0, 100.0)
+        * Mat4::look_at_rh(Vec3::new(3.0, 4.0, 1.0), Vec3::ZERO, Vec3::Y)
+}
+
+/// The projected edges of the front faces (by `geometry::front_faces`, scene and projection
+/// tests agreeing) of both bodies, seen by `vp` from `eye` through `viewport`.
+fn front_segments(
+    run: &TestRun<Vjezba6>,
+    vp: Mat4,
+    eye: Vec3,
+    viewport: [u32; 4],
+    size: (u32, u32),
+) -> Vec<[Vec2; 2]> {
+    let scene = &run.exercise().scene;
+    let mut out = Vec::new();
+    for body in 0..2 {
+        let m = scene.model_matrix(body);
+        let mesh = scene.renderer.mesh(scene.renderer.objects[body].mesh);
+        let world: Vec<Vec3> = mesh
+            .positions()
+            .iter()
+            .map(|p| m.transform_point3(*p))
+            .collect();
+        let faces = front_faces(&world, mesh.indices(), eye, vp).unwrap();
+        assert_eq!(faces.scene, faces.projected, "body {body}");
+        let front = unique_edges(
+            triangles(mesh.indices())
+                .zip(&faces.scene)
+                .filter(|(_, f)| **f)
+                .map(|(t, _)| t),
+        );
+        out.extend(project_edges(&world, &front, vp, viewport, size));
+    }
+    out
+}
+
+/// Key B: every edge of both bodies, as in lab 5: the wires lie on all the triangle edges
+/// projected by the default camera built here (back ones included) and each is drawn; B again
+/// culls again, and then the same check fails.
+#[test]
+fn key_b_draws_every_edge_of_both_bodies() {
+    let Some(mut run) = testing::run::<Vjezba6>(Some(SIZE), "key b") else {
+        return;
+    };
+    assert_eq!(run.exercise().culling, Culling::Off);
+    let view = Mat4::look_at_rh(Vec3::new(3.0, 4.0, 1.0), Vec3::ZERO, Vec3::Y);
+    let aspect = SIZE.0 as f32 / SIZE.1 as f32;
+    let projection = Mat4::frustum_rh_gl(-0.5 * aspect, 0.5 * aspect, -0.5, 0.5, 1.0, 100.0);
+    let all = scene_segments(&run.exercise().scene, view, projection, SIZE);
+    assert_eq!(all.len(), 2 * 18, "the cube's 18 triangle edges, twice");
+    let picture = Picture::new(SIZE.0, SIZE.1, run.image.as_raw());
+    compare_wires(&picture, &all, rgb8(CLEAR), 1.5).unwrap();
+    run.script("key b");
+    assert_eq!(run.exercise().culling, Culling::Shaders);
+    let picture = Picture::new(SIZE.0, SIZE.1, run.image.as_raw());
+    assert!(
+        compare_wires(&picture, &all, rgb8(CLEAR), 1.5).is_err(),
+        "culled again, back edges must be missing"
+    );
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Key H: both bodies become the robot head (one mesh of thousands of faces), and the GPU's kept
+/// faces equal `geometry::front_faces` face by face, for each body (scene space for body 1,
+/// projection space for body 2) and three eyes; the picture's wires are the front faces' edges.
+#[test]
+fn key_h_culls_the_robot_heads_back_faces() {
+    let Some(mut run) = testing::run::<Vjezba6>(Some(SIZE), "key h") else {
+        return;
+    };
+    let scene = &run.exercise().scene;
+    assert!(scene.showing_head());
+    let head = scene.renderer.objects[0].mesh;
+    assert!(scene.renderer.objects.iter().all(|o| o.mesh == head));
+    assert!(scene.renderer.mesh(head).triangle_count() > 1000);
+    let eye = Vec3::new(3.0, 4.0, 1.0);
+    let front = front_segments(
+        &run,
+        default_view_projection(SIZE),
+        eye,
+        [0, 0, SIZE.0, SIZE.1],
+        SIZE,
+    );
+    let picture = Picture::new(SIZE.0, SIZE.1, run.image.as_raw());
+    compare_wires(&picture, &front, rgb8(CLEAR), 1.5).unwrap();
+
+    for body in 0..2 {
+        let centre = run.exercise().scene.renderer.objects[body]
+            .transform
+            .position;
+        for eye in [
+            Vec3::new(3.0, 4.0, 1.0),
+            centre + Vec3::new(-3.5, 1.0, 2.0),
+            centre + Vec3::new(1.0, -2.0, -3.5),
+        ] {
+            show_only(&mut run, body, eye);
+            let scene = &run.exercise().scene;
+            let m = scene.model_matrix(body);
+            let mesh = scene.mesh();
+            let world: Vec<Vec3> = mesh
+                .positions()
+                .iter()
+                .map(|p| m.transform_point3(*p))
+                .collect();
+            let vp = scene.projection_matrix(SIZE) * scene.view_matrix();
+            let faces = front_faces(&world, mesh.indices(), eye, vp).unwrap();
+            let expected = if body == 0 {
+                &faces.scene
+            } else {
+                &faces.projected
+            };
+            let gpu = gpu_kept_faces(&run, body);
+            assert_eq!(gpu.len(), expected.len());
+            let differ = gpu.iter().zip(expected).filter(|(a, b)| a != b).count();
+            let kept = expected.iter().filter(|k| **k).count();
+            assert!(
+                differ == 0,
+                "body {body}, eye {eye}: {differ} of {} faces differ ({kept} front)",
+                gpu.len()
+            );
+            assert!(kept > 500 && kept < gpu.len() - 500, "{kept}");
+        }
+    }
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Key R at 900x600: the manual's lookAt((3,4,1), 0, y) and frustum(-0.5, 0.5, -0.5, 0.5, 1, 100)
+/// (built here) through the centred 600x600 square: the wires are the front faces' edges
+/// projected through that viewport, and nothing is drawn outside it.
+#[test]
+fn key_r_culls_in_the_manuals_square_view() {
+    let Some(run) = testing::run::<Vjezba6>(None, "key r") else {
+        return;
+    };
+    let size = run.image.dimensions();
+    assert_eq!(size, (900, 600));
+    assert!(run.exercise().scene.manual_check());
+    let vp = Mat4::frustum_rh_gl(-0.5, 0.5, -0.5, 0.5, 1.0, 100.0)
+        * Mat4::look_at_rh(Vec3::new(3.0, 4.0, 1.0), Vec3::ZERO, Vec3::Y);
+    let front = front_segments(&run, vp, Vec3::new(3.0, 4.0, 1.0), [150, 0, 600, 600], size);
+    let picture = Picture::new(size.0, size.1, run.image.as_raw());
+    compare_wires(&picture, &front, rgb8(CLEAR), 1.5).unwrap();
+    for y in 0..size.1 {
+        for x in (0..150).chain(750..900) {
+            assert!(
+                !vjezba5a::check::is_wire(&picture, x, y, rgb8(CLEAR)),
+                "drawn outside the square at ({x}, {y})"
+            );
+        }
+    }
+    assert_eq!(run.gl_errors(), 0);
+}
+
 /// The golden comparison sees one edge: the longest drawn edge of the golden picture, erased
 /// where no other edge runs within 2.5 pixels, fails it; a one-pixel shift or noise passes.
 #[test]
@@ -229,8 +386,8 @@ fn golden_images() {
     }
 }
 
-/// The GPU's decision per face of `body`, read exactly and without anything in the lab's shaders
-/// for it: each face is drawn alone through the body's own program (with the uniforms `render`
+/// The GPU's decision per face of `body` (of the mesh its object holds), read exactly and without
+/// anything in the lab's shaders for it: each face is drawn alone through the body's own program (with the uniforms `render`
 /// gives it) inside a `GL_PRIMITIVES_GENERATED` query, which counts what the geometry shader
 /// emits: one line strip for a kept face, nothing for a culled one.
 fn gpu_kept_faces(run: &TestRun<Vjezba6>, body: usize) -> Vec<bool> {
@@ -244,10 +401,11 @@ fn gpu_kept_faces(run: &TestRun<Vjezba6>, body: usize) -> Vec<bool> {
     shader.set_bool("u_cull", true);
     shader.set_bool("u_drop_z", false);
     let gl = run.run.ctx().gl();
-    let faces = scene.mesh().indices().len() / 3;
+    let mesh = scene.renderer.mesh(scene.renderer.objects[body].mesh);
+    let faces = mesh.indices().len() / 3;
     // SAFETY: plain draws and queries on the current context, with the mesh's own VAO.
     unsafe {
-        gl.bind_vertex_array(Some(scene.mesh().vao()));
+        gl.bind_vertex_array(Some(mesh.vao()));
         let query = gl.create_query().unwrap();
         let kept = (0..faces)
             .map(|i| {

@@ -2,9 +2,9 @@
 //! of figure 7.1a, the flight of figure 7.1b at constant speed, the extras and the bad inputs.
 
 use image::RgbaImage;
-use irg_core::geometry::{bezier_bernstein, bezier_tangent, interpolating_cubic_control};
-use irg_core::glam::{Quat, Vec3};
-use irg_core::scene::{Curve, CurveKind};
+use irg_core::geometry::bezier_tangent;
+use irg_core::glam::{Mat4, Quat, Vec2, Vec3};
+use irg_core::scene::{Camera, Curve, CurveKind};
 use irg_core::testing::{self, assert_golden, near, rgb8, Tolerance};
 use vjezba7::{LookMode, Vjezba7, APPROXIMATING, INTERPOLATING, POLYGON};
 
@@ -30,26 +30,158 @@ fn pixels_of(image: &RgbaImage, color: [f32; 3]) -> Vec<(i64, i64)> {
         .collect()
 }
 
-/// Length-parameterised point of the last four points' interpolating cubic, computed here apart
-/// from the exercise: a fine polyline walked until `distance`.
-fn point_along(points: &[Vec3], distance: f32) -> Vec3 {
+/// The cubic through four points met at t = 0, 1/3, 2/3, 1, by Lagrange's formula: the same
+/// polynomial as the interpolating Bezier cubic (there is only one), computed without Bezier
+/// control points, `B^-1` or anything of the exercise.
+fn lagrange_cubic(p: [Vec3; 4], t: f32) -> Vec3 {
+    let nodes = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0];
+    (0..4)
+        .map(|k| {
+            let weight: f32 = (0..4)
+                .filter(|&j| j != k)
+                .map(|j| (t - nodes[j]) / (nodes[k] - nodes[j]))
+                .product();
+            p[k] * weight
+        })
+        .sum()
+}
+
+/// The last four points, for [`lagrange_cubic`].
+fn last_four(points: &[Vec3]) -> [Vec3; 4] {
     let n = points.len();
-    let control =
-        interpolating_cubic_control([points[n - 4], points[n - 3], points[n - 2], points[n - 1]])
-            .unwrap();
+    [points[n - 4], points[n - 3], points[n - 2], points[n - 1]]
+}
+
+/// The approximating Bezier curve of `points` at `t` by de Casteljau's repeated linear
+/// interpolation (the exercise uses Bernstein polynomials).
+fn de_casteljau(points: &[Vec3], t: f32) -> Vec3 {
+    let mut p = points.to_vec();
+    while p.len() > 1 {
+        p = p.windows(2).map(|w| w[0].lerp(w[1], t)).collect();
+    }
+    p[0]
+}
+
+/// `(t, point)` at arc length `distance` along the last four points' interpolating cubic,
+/// computed here apart from the exercise: a fine polyline of [`lagrange_cubic`] walked until
+/// `distance`.
+fn walk_along(points: &[Vec3], distance: f32) -> (f32, Vec3) {
+    let four = last_four(points);
     let steps = 20_000;
     let mut walked = 0.0;
-    let mut prev = control[0];
+    let mut prev = four[0];
     for i in 1..=steps {
-        let p = bezier_bernstein(&control, i as f32 / steps as f32).unwrap();
+        let p = lagrange_cubic(four, i as f32 / steps as f32);
         let step = p.distance(prev);
         if walked + step >= distance {
-            return prev.lerp(p, (distance - walked) / step);
+            let f = (distance - walked) / step;
+            return ((i as f32 - 1.0 + f) / steps as f32, prev.lerp(p, f));
         }
         walked += step;
         prev = p;
     }
-    prev
+    (1.0, prev)
+}
+
+/// Length-parameterised point of the last four points' interpolating cubic (see [`walk_along`]).
+fn point_along(points: &[Vec3], distance: f32) -> Vec3 {
+    walk_along(points, distance).1
+}
+
+/// Length of the last four points' interpolating cubic, by the same fine polyline.
+fn length_of_cubic(points: &[Vec3]) -> f32 {
+    let four = last_four(points);
+    let steps = 20_000;
+    (1..=steps)
+        .map(|i| {
+            let (a, b) = ((i - 1) as f32 / steps as f32, i as f32 / steps as f32);
+            lagrange_cubic(four, a).distance(lagrange_cubic(four, b))
+        })
+        .sum()
+}
+
+/// The camera's projection times view, built here from its pose: the inverse of its placement
+/// (rotation, then translation) and the ±0.5 view volume at near 1 of lab 5, its width following
+/// the aspect ratio.
+fn camera_vp(camera: &Camera, size: (u32, u32)) -> Mat4 {
+    let t = camera.transform;
+    let view = Mat4::from_rotation_translation(t.orientation, t.position).inverse();
+    let aspect = size.0 as f32 / size.1 as f32;
+    Mat4::frustum_rh_gl(-0.5 * aspect, 0.5 * aspect, -0.5, 0.5, 1.0, 100.0) * view
+}
+
+/// Where a point lands in the image (pixel centres at + 0.5, rows from the top); `None` behind
+/// the eye.
+fn project(vp: Mat4, p: Vec3, size: (u32, u32)) -> Option<Vec2> {
+    let clip = vp * p.extend(1.0);
+    if clip.w <= 1e-6 {
+        return None;
+    }
+    let ndc = clip.truncate().truncate() / clip.w;
+    Some(Vec2::new(
+        (ndc.x + 1.0) * 0.5 * size.0 as f32,
+        (1.0 - ndc.y) * 0.5 * size.1 as f32,
+    ))
+}
+
+/// The curve `f` over t in [0, 1] as 400 projected segments (those with an end behind the eye
+/// left out).
+fn projected_polyline(f: impl Fn(f32) -> Vec3, vp: Mat4, size: (u32, u32)) -> Vec<[Vec2; 2]> {
+    let steps = 400;
+    let points: Vec<Option<Vec2>> = (0..=steps)
+        .map(|i| project(vp, f(i as f32 / steps as f32), size))
+        .collect();
+    points
+        .windows(2)
+        .filter_map(|w| Some([w[0]?, w[1]?]))
+        .collect()
+}
+
+fn segment_distance(p: Vec2, [a, b]: [Vec2; 2]) -> f32 {
+    let ab = b - a;
+    let t = if ab.length_squared() > 0.0 {
+        ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    p.distance(a + t * ab)
+}
+
+/// For the pixels of `color`: the fraction within 2 px of the projected CPU polyline, and the
+/// fraction of points along the polyline (every ~2 px, inside the image) with such a pixel
+/// within 2 px; and how many pixels of that colour there are.
+fn curve_fit(image: &RgbaImage, color: [f32; 3], polyline: &[[Vec2; 2]]) -> (f64, f64, usize) {
+    let pixels = pixels_of(image, color);
+    let near_curve = pixels
+        .iter()
+        .filter(|(x, y)| {
+            let c = Vec2::new(*x as f32 + 0.5, *y as f32 + 0.5);
+            polyline.iter().any(|s| segment_distance(c, *s) <= 2.0)
+        })
+        .count();
+    let (w, h) = (image.width() as f32, image.height() as f32);
+    let samples: Vec<Vec2> = polyline
+        .iter()
+        .flat_map(|[a, b]| {
+            let n = (a.distance(*b) / 2.0).ceil().max(1.0) as usize;
+            (0..n).map(move |k| a.lerp(*b, k as f32 / n as f32))
+        })
+        .filter(|p| p.x >= 3.0 && p.y >= 3.0 && p.x < w - 3.0 && p.y < h - 3.0)
+        .collect();
+    let covered = samples
+        .iter()
+        .filter(|p| {
+            let (cx, cy) = (p.x.floor() as i64, p.y.floor() as i64);
+            pixels
+                .iter()
+                .any(|(x, y)| (x - cx).abs() <= 2 && (y - cy).abs() <= 2)
+        })
+        .count();
+    (
+        near_curve as f64 / pixels.len().max(1) as f64,
+        covered as f64 / samples.len().max(1) as f64,
+        pixels.len(),
+    )
 }
 
 #[test]
@@ -378,4 +510,484 @@ fn golden_images() {
         };
         assert_golden(name, &run.image, Tolerance::default());
     }
+}
+
+/// Figure 7.1a where the CPU puts it: the purple pixels lie on the approximating Bezier curve of
+/// all four points (de Casteljau here) and the cyan ones on the cubic through them (Lagrange
+/// here), both projected with the camera's matrices built here: at least 97 % of each colour's
+/// pixels within 2 px of its projected polyline, and the polyline drawn along at least 90 %.
+#[test]
+fn curves_are_drawn_where_the_cpu_projects_them() {
+    let Some(run) = testing::run::<Vjezba7>(Some(SIZE), FOUR_POINTS) else {
+        return;
+    };
+    let ex = run.exercise();
+    let points = ex.points().to_vec();
+    let vp = camera_vp(&ex.camera, SIZE);
+    let four = last_four(&points);
+    for (name, color, polyline) in [
+        (
+            "approximating (purple)",
+            APPROXIMATING,
+            projected_polyline(|t| de_casteljau(&points, t), vp, SIZE),
+        ),
+        (
+            "interpolating (cyan)",
+            INTERPOLATING,
+            projected_polyline(|t| lagrange_cubic(four, t), vp, SIZE),
+        ),
+    ] {
+        let (near, covered, count) = curve_fit(&run.image, color, &polyline);
+        assert!(count > 200, "{name}: only {count} pixels");
+        assert!(
+            near >= 0.97,
+            "{name}: {:.1} % of {count} pixels near the CPU curve",
+            near * 100.0
+        );
+        assert!(
+            covered >= 0.9,
+            "{name}: the CPU curve is drawn along {:.1} %",
+            covered * 100.0
+        );
+    }
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// P appends exactly the camera's position and orientation, each time, and keeps the earlier
+/// points; during the flight it adds nothing and says why.
+#[test]
+fn key_p_appends_the_cameras_pose() {
+    let Some(mut run) = testing::run::<Vjezba7>(Some(SIZE), "") else {
+        return;
+    };
+    let moves = [
+        "",
+        "down w; frames 20; up w",
+        "key tab; mouse 50 -20; down d; frames 15; up d",
+        "down q; frames 10; up q; mouse -30 10",
+        "down s; frames 25; up s; mouse 0 -15",
+    ];
+    for (k, step) in moves.iter().enumerate() {
+        run.script(step);
+        let camera = run.exercise().camera.transform;
+        let (points, orientations) = (
+            run.exercise().points().to_vec(),
+            run.exercise().orientations().to_vec(),
+        );
+        assert_eq!(points.len(), k);
+        run.script("key p");
+        let ex = run.exercise();
+        assert_eq!(ex.points().len(), k + 1);
+        assert_eq!(&ex.points()[..k], &points[..], "earlier points kept");
+        assert_eq!(&ex.orientations()[..k], &orientations[..]);
+        assert_eq!(ex.points()[k], camera.position, "point {}", k + 1);
+        assert_eq!(ex.orientations()[k], camera.orientation, "point {}", k + 1);
+    }
+    assert!(run
+        .exercise()
+        .last_message
+        .as_deref()
+        .unwrap()
+        .starts_with("point 5"));
+    run.script("key space; frames 10; key p");
+    let ex = run.exercise();
+    assert!(ex.flight.is_some());
+    assert_eq!(ex.points().len(), 5, "P during the flight adds nothing");
+    assert!(ex
+        .last_message
+        .as_deref()
+        .unwrap()
+        .starts_with("stop the flight"));
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Backspace removes the newest point only (the rest and their orientations stay, the curves are
+/// rebuilt from them: the purple curve of three points is drawn where the CPU puts it, the cubic
+/// says it needs four); C removes all, and no curve, polygon or marker is drawn.
+#[test]
+fn backspace_removes_the_last_point_and_c_all() {
+    let script = format!("{FOUR_POINTS}; down a; frames 30; up a; key p");
+    let Some(mut run) = testing::run::<Vjezba7>(Some(SIZE), &script) else {
+        return;
+    };
+    let points = run.exercise().points().to_vec();
+    let orientations = run.exercise().orientations().to_vec();
+    assert_eq!(points.len(), 5);
+    run.script("key backspace");
+    let ex = run.exercise();
+    assert_eq!(ex.points(), &points[..4]);
+    assert_eq!(ex.orientations(), &orientations[..4]);
+    assert_eq!(
+        ex.last_message.as_deref(),
+        Some("removed the last point, 4 left")
+    );
+    assert_eq!(ex.interpolating.control().len(), 4);
+    assert!(ex
+        .interpolating
+        .point(1.0 / 3.0)
+        .unwrap()
+        .abs_diff_eq(points[1], 1e-4));
+
+    run.script("key backspace");
+    let ex = run.exercise();
+    assert_eq!(ex.points(), &points[..3]);
+    assert_eq!(ex.orientations(), &orientations[..3]);
+    let message = ex.last_message.as_deref().unwrap();
+    assert!(
+        message.contains("at least 4 points, there are 3"),
+        "{message}"
+    );
+    assert!(ex.interpolating.vertices().is_empty());
+    assert_eq!(count(&run.image, INTERPOLATING), 0);
+    let three = points[..3].to_vec();
+    let polyline = projected_polyline(
+        |t| de_casteljau(&three, t),
+        camera_vp(&ex.camera, SIZE),
+        SIZE,
+    );
+    let (near, covered, n) = curve_fit(&run.image, APPROXIMATING, &polyline);
+    assert!(
+        n > 100 && near >= 0.97 && covered >= 0.9,
+        "purple curve of three points: {n} pixels, {near} near, {covered} covered"
+    );
+
+    run.script("key c");
+    let ex = run.exercise();
+    assert!(ex.points().is_empty() && ex.orientations().is_empty());
+    // The last message is the curves' complaint; "all points removed" came before it.
+    assert!(ex.approximating.vertices().is_empty() && ex.interpolating.vertices().is_empty());
+    for color in [APPROXIMATING, INTERPOLATING, POLYGON] {
+        assert_eq!(count(&run.image, color), 0, "{color:?} still drawn");
+    }
+    // Backspace with nothing left does nothing.
+    run.script("key backspace");
+    assert!(run.exercise().points().is_empty());
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Plus doubles and Minus halves the samples of both curves, within 2..256: the vertex counts
+/// follow, and the vertices are the curves at uniform t (at the manual's 4 the cubic's vertices
+/// are the four points themselves).
+#[test]
+fn plus_and_minus_change_the_samples_of_both_curves_within_2_to_256() {
+    let Some(mut run) = testing::run::<Vjezba7>(Some(SIZE), FOUR_POINTS) else {
+        return;
+    };
+    let points = run.exercise().points().to_vec();
+    let four = last_four(&points);
+    let check = |run: &testing::TestRun<Vjezba7>, expected: usize| {
+        let ex = run.exercise();
+        assert_eq!(ex.approximating.vertices().len(), expected, "approximating");
+        assert_eq!(ex.interpolating.vertices().len(), expected, "interpolating");
+        for (k, (a, i)) in ex
+            .approximating
+            .vertices()
+            .iter()
+            .zip(ex.interpolating.vertices())
+            .enumerate()
+        {
+            let t = k as f32 / (expected - 1) as f32;
+            assert!(
+                a.distance(de_casteljau(&points, t)) < 1e-4,
+                "{expected}: {k}"
+            );
+            assert!(
+                i.distance(lagrange_cubic(four, t)) < 1e-3,
+                "{expected}: {k}"
+            );
+        }
+        let message = ex.last_message.as_deref().unwrap();
+        assert!(
+            message.starts_with(&format!("{expected} samples per curve")),
+            "{message}"
+        );
+    };
+    assert_eq!(run.exercise().approximating.vertices().len(), 64);
+    for expected in [128, 256, 256] {
+        run.script("key plus");
+        check(&run, expected);
+    }
+    for expected in [128, 64, 32, 16, 8, 4, 2, 2] {
+        run.script("key minus");
+        check(&run, expected);
+    }
+    run.script("key plus");
+    check(&run, 4);
+    for (k, v) in run.exercise().interpolating.vertices().iter().enumerate() {
+        assert!(v.distance(four[k]) < 1e-4, "vertex {k} of 4 is point {k}");
+    }
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Up flies 1.5 times faster, Down 1.5 times slower, and the flight covers speed · time: 30 frames
+/// of 1/60 s at 1.5 units/s are 0.75 units, where the CPU's arc-length walk puts the eye.
+#[test]
+fn up_and_down_change_the_flight_speed() {
+    let Some(mut run) = testing::run::<Vjezba7>(Some(SIZE), FOUR_POINTS) else {
+        return;
+    };
+    let base = vjezba7::DEFAULT_SPEED;
+    assert_eq!(run.exercise().speed, base);
+    run.script("key up");
+    assert!((run.exercise().speed - base * 1.5).abs() < 1e-6);
+    run.script("key up");
+    assert!((run.exercise().speed - base * 2.25).abs() < 1e-6);
+    run.script("key down; key down; key down");
+    assert!((run.exercise().speed - base / 1.5).abs() < 1e-6);
+    run.script("key up");
+    assert!((run.exercise().speed - base).abs() < 1e-6);
+
+    run.script("key up; key space; frames 29");
+    let ex = run.exercise();
+    let flown = ex.flight.unwrap();
+    assert!((flown - 0.75 * base).abs() < 1e-4, "flew {flown}");
+    let expected = point_along(ex.points(), 0.75 * base);
+    let eye = ex.camera.transform.position;
+    assert!(eye.distance(expected) < 5e-3, "eye {eye}, curve {expected}");
+
+    // Slower during the flight: the next 30 frames cover 0.75 / 1.5 / 1.5.
+    run.script("key down; key down; frames 29");
+    let flown = run.exercise().flight.unwrap();
+    assert!(
+        (flown - 0.75 * base - 0.5 * base / 1.5).abs() < 1e-4,
+        "flew {flown}"
+    );
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// At the end of the curve the flight starts over: flying length + 0.3 leaves the eye 0.3 along
+/// the curve from its start (the length and the point by the CPU's own walk).
+#[test]
+fn the_flight_starts_over_at_the_end() {
+    let Some(mut run) =
+        testing::run::<Vjezba7>(Some(SIZE), &format!("{FOUR_POINTS}; key up; key up"))
+    else {
+        return;
+    };
+    let speed = run.exercise().speed;
+    let length = length_of_cubic(run.exercise().points());
+    assert!(
+        (run.exercise().interpolating.arc_length().length() - length).abs() < 1e-3,
+        "length {length}"
+    );
+    // `key space` renders one frame, `frames K` K + 1.
+    let total = ((length + 0.3) * 60.0 / speed).round() as u32;
+    run.script("key space");
+    run.script(&format!("frames {}", total - 2));
+    let ex = run.exercise();
+    let expected = total as f32 * speed / 60.0 - length;
+    assert!((expected - 0.3).abs() < speed / 60.0);
+    let flown = ex.flight.unwrap();
+    assert!(
+        (flown - expected).abs() < 2e-3,
+        "flew {flown}, expected {expected}"
+    );
+    let eye = ex.camera.transform.position;
+    let on_curve = point_along(ex.points(), expected);
+    assert!(eye.distance(on_curve) < 5e-3, "eye {eye}, curve {on_curve}");
+    assert!(eye.distance(last_four(ex.points())[0]) < expected + 1e-3);
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// L twice: SLERP between the orientations stored with the points. All along the flight the eye's
+/// orientation is q[i].slerp(q[i + 1], u), with t found by the CPU's own arc-length walk, i and
+/// u its whole and fractional part of 3t (the cubic meets point k at t = k/3); all three pieces
+/// are visited.
+#[test]
+fn slerp_interpolates_the_stored_orientations_piece_by_piece() {
+    let script = format!("{FOUR_POINTS}; key l; key l; key up; key space");
+    let Some(mut run) = testing::run::<Vjezba7>(Some(SIZE), &script) else {
+        return;
+    };
+    assert_eq!(run.exercise().look, LookMode::Slerp);
+    let q = run.exercise().orientations().to_vec();
+    let points = run.exercise().points().to_vec();
+    let mut pieces = [false; 3];
+    let mut previous = 0.0;
+    loop {
+        run.script("frames 7");
+        let ex = run.exercise();
+        let flown = ex.flight.unwrap();
+        if flown < previous {
+            break;
+        }
+        previous = flown;
+        let (t, _) = walk_along(&points, flown);
+        let x = t * 3.0;
+        let i = (x.floor() as usize).min(2);
+        let expected = q[i].slerp(q[i + 1], x - i as f32);
+        let now = ex.camera.transform.orientation;
+        // The angle of the rotation between them, by asin (acos of the dot product would round
+        // to a few 1e-4 near zero).
+        let off = 2.0 * (now.conjugate() * expected).xyz().length().min(1.0).asin();
+        assert!(
+            off < 1e-3,
+            "t {t}: {off} rad from the SLERP of stored {i} and {}",
+            i + 1
+        );
+        if x - i as f32 > 0.2 && x - (i as f32) < 0.8 {
+            pieces[i] = true;
+        }
+    }
+    assert_eq!(pieces, [true; 3], "the middle of every piece is checked");
+    // A third L goes back to looking at the origin.
+    run.script("key l; frames 3");
+    let ex = run.exercise();
+    assert_eq!(ex.look, LookMode::Origin);
+    let eye = ex.camera.transform.position;
+    assert!(ex.camera.transform.forward().dot(-eye.normalize()) > 0.9999);
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Whether a pixel of the image differs from the background.
+fn is_background(p: [u8; 4]) -> bool {
+    near(p, rgb8(vjezba7::BACKGROUND), 6)
+}
+
+/// Convex hull (counter-clockwise, in image coordinates) by the monotone chain.
+fn hull(mut pts: Vec<Vec2>) -> Vec<Vec2> {
+    pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    let mut out: Vec<Vec2> = Vec::new();
+    for pass in 0..2 {
+        let start = out.len();
+        let iter: Box<dyn Iterator<Item = &Vec2>> = if pass == 0 {
+            Box::new(pts.iter())
+        } else {
+            Box::new(pts.iter().rev())
+        };
+        for &p in iter {
+            while out.len() >= start + 2 {
+                let (a, b) = (out[out.len() - 2], out[out.len() - 1]);
+                if (b - a).perp_dot(p - a) <= 0.0 {
+                    out.pop();
+                } else {
+                    break;
+                }
+            }
+            out.push(p);
+        }
+        out.pop();
+    }
+    out
+}
+
+/// F: the model filled instead of its wireframe. Inside the cube's silhouette (the hull of its
+/// eight projected corners, shrunk to 80 % about its centre so no outline is sampled) almost every
+/// pixel is the model's grey when filled, and almost every one is background as a wireframe; F
+/// again is the wireframe.
+#[test]
+fn key_f_fills_the_model() {
+    let Some(mut run) = testing::run::<Vjezba7>(Some(SIZE), "") else {
+        return;
+    };
+    assert!(run.exercise().wireframe);
+    let vp = camera_vp(&run.exercise().camera, SIZE);
+    let corners: Vec<Vec2> = (0..8)
+        .map(|i| {
+            let c = Vec3::new(
+                if i & 1 == 0 { -1.0 } else { 1.0 },
+                if i & 2 == 0 { -1.0 } else { 1.0 },
+                if i & 4 == 0 { -1.0 } else { 1.0 },
+            );
+            project(vp, c, SIZE).unwrap()
+        })
+        .collect();
+    let outline = hull(corners);
+    let centre = outline.iter().copied().sum::<Vec2>() / outline.len() as f32;
+    let inside = |p: Vec2| {
+        let q = centre + (p - centre) / 0.8;
+        (0..outline.len()).all(|k| {
+            let (a, b) = (outline[k], outline[(k + 1) % outline.len()]);
+            (b - a).perp_dot(q - a) > 0.0
+        })
+    };
+    let samples: Vec<(u32, u32)> = (0..SIZE.1)
+        .step_by(4)
+        .flat_map(|y| (0..SIZE.0).step_by(4).map(move |x| (x, y)))
+        .filter(|&(x, y)| inside(Vec2::new(x as f32 + 0.5, y as f32 + 0.5)))
+        .collect();
+    assert!(samples.len() > 500, "{} samples", samples.len());
+    let grey = |p: [u8; 4]| {
+        let m = rgb8(vjezba7::MODEL)[0];
+        p[0].abs_diff(p[1]) <= 2 && p[1].abs_diff(p[2]) <= 2 && p[0] <= m && p[0] >= m / 2
+    };
+    let fraction = |run: &testing::TestRun<Vjezba7>, f: &dyn Fn([u8; 4]) -> bool| {
+        samples.iter().filter(|&&(x, y)| f(run.pixel(x, y))).count() as f64 / samples.len() as f64
+    };
+    let wire_background = fraction(&run, &is_background);
+    assert!(
+        wire_background > 0.8,
+        "wireframe: {wire_background} background"
+    );
+    run.script("key f");
+    assert!(!run.exercise().wireframe);
+    let filled = fraction(&run, &grey);
+    assert!(filled > 0.97, "filled: {filled} grey");
+    run.script("key f");
+    assert!(run.exercise().wireframe);
+    assert!(fraction(&run, &is_background) > 0.8);
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Lab 5a's steering on vjezba7's camera: each of W, S, A, D, E, Q alone moves along the camera's
+/// local -z, +z, -x, +x, -y, +y by speed · 0.5 s; Tab or the middle button captures the mouse,
+/// which then turns by dx · sensitivity about the world y and dy · sensitivity about the local x;
+/// released, it turns nothing.
+#[test]
+fn steering_keys_and_mouse_capture() {
+    let Some(mut run) = testing::run::<Vjezba7>(Some(SIZE), "") else {
+        return;
+    };
+    let start = Camera::default().transform;
+    let step = run.exercise().controls.speed * 0.5;
+    for (key, expected) in [
+        ('w', Vec3::new(0.0, 0.0, -1.0)),
+        ('s', Vec3::new(0.0, 0.0, 1.0)),
+        ('a', Vec3::new(-1.0, 0.0, 0.0)),
+        ('d', Vec3::new(1.0, 0.0, 0.0)),
+        ('e', Vec3::new(0.0, -1.0, 0.0)),
+        ('q', Vec3::new(0.0, 1.0, 0.0)),
+    ] {
+        run.run.exercise_mut().camera = Camera::default();
+        run.script(&format!("down {key}; frames 30; up {key}"));
+        let delta = run.exercise().camera.transform.position - start.position;
+        let local = Vec3::new(
+            delta.dot(start.right()),
+            delta.dot(start.up()),
+            delta.dot(-start.forward()),
+        );
+        assert!(
+            (local - expected * step).length() < 1e-4,
+            "key {key}: moved {local} in the local frame, expected {}",
+            expected * step
+        );
+    }
+    for capture in ["key tab", "mclick 10 10"] {
+        run.run.exercise_mut().camera = Camera::default();
+        run.script(&format!("{capture}; mouse 50 0"));
+        let ex = run.exercise();
+        assert!(ex.controls.captured, "{capture}");
+        let s = ex.controls.sensitivity;
+        let turned = Quat::from_axis_angle(Vec3::Y, -50.0 * s) * start.forward();
+        assert!(
+            (ex.camera.transform.forward() - turned).length() < 1e-5,
+            "{capture}"
+        );
+        let right = ex.camera.transform.right();
+        run.script("mouse 0 30");
+        let ex = run.exercise();
+        let pitched = Quat::from_axis_angle(right, -30.0 * s) * turned;
+        assert!(
+            (ex.camera.transform.forward() - pitched).length() < 1e-5,
+            "{capture}"
+        );
+        run.script(capture);
+        assert!(
+            !run.exercise().controls.captured,
+            "{capture} again releases"
+        );
+        run.script("mouse 40 40");
+        assert!((run.exercise().camera.transform.forward() - pitched).length() < 1e-5);
+    }
+    assert_eq!(run.gl_errors(), 0);
 }
