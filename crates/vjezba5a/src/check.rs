@@ -172,6 +172,45 @@ pub fn is_wire(image: &Picture, x: u32, y: u32, background: [u8; 4]) -> bool {
         .any(|(a, b)| a.abs_diff(*b) > 24)
 }
 
+/// The manual's check of lab 5.2.2, second step: where frustum(-0.5, 0.5, -0.5, 0.5, 1, 100) ·
+/// lookAt((3,4,1), 0, y) puts the normalised cube's eight corners, x and y in NDC (its table).
+pub const MANUAL_CORNERS_NDC: [(f32, f32); 8] = [
+    (0.190, 0.112),
+    (-0.403, -0.040),
+    (0.461, -0.407),
+    (-0.248, -0.632),
+    (0.645, 0.063),
+    (-0.358, -0.211),
+    (0.248, 0.632),
+    (-0.537, 0.474),
+];
+
+/// Checks a picture of figure 5.2c drawn into the centred square of a 900x600 window (lab 5's
+/// key R): a wire within a pixel of each of the manual's corners, mapped through that square by
+/// hand (x from 150 over 600 pixels, y from the top over 600), and nothing drawn outside it.
+pub fn check_manual_square(image: &Picture, background: [u8; 4]) -> Result<(), String> {
+    if (image.width(), image.height()) != (900, 600) {
+        return Err(format!("{}x{}, not 900x600", image.width(), image.height()));
+    }
+    for (x, y) in MANUAL_CORNERS_NDC {
+        let p = Vec2::new(150.0 + (x + 1.0) * 300.0, (1.0 - y) * 300.0);
+        if !wire_near(image, p, 1, background) {
+            return Err(format!(
+                "no cube corner drawn at the manual's ({x}, {y}) = pixel {p}"
+            ));
+        }
+    }
+    for y in 0..600 {
+        if let Some(x) = (0..150)
+            .chain(750..900)
+            .find(|&x| is_wire(image, x, y, background))
+        {
+            return Err(format!("drawn outside the square at ({x}, {y})"));
+        }
+    }
+    Ok(())
+}
+
 /// Centres of every wire pixel of the image.
 pub fn wire_pixels(image: &Picture, background: [u8; 4]) -> Vec<Vec2> {
     let mut out = Vec::new();

@@ -162,34 +162,8 @@ fn key_r_draws_the_manuals_figure_5_2c_in_a_square() {
     let scene = &run.exercise().scene;
     assert!(scene.manual_check());
     assert_eq!(scene.viewport(size), [150, 0, 600, 600]);
-    let table = [
-        (0.190, 0.112),
-        (-0.403, -0.040),
-        (0.461, -0.407),
-        (-0.248, -0.632),
-        (0.645, 0.063),
-        (-0.358, -0.211),
-        (0.248, 0.632),
-        (-0.537, 0.474),
-    ];
     let picture = Picture::new(size.0, size.1, run.image.as_raw());
-    for (x, y) in table {
-        // Through the viewport by hand: x from 150 over 600 pixels, y from the top over 600.
-        let p = irg_core::glam::Vec2::new(150.0 + (x + 1.0) * 300.0, (1.0 - y) * 300.0);
-        assert!(
-            wire_near(&picture, p, 1, rgb8(CLEAR)),
-            "no cube corner drawn at the manual's ({x}, {y}) = pixel {p}"
-        );
-    }
-    // Nothing outside the square.
-    for y in 0..size.1 {
-        for x in (0..150).chain(750..900) {
-            assert!(
-                !vjezba5a::check::is_wire(&picture, x, y, rgb8(CLEAR)),
-                "drawn outside the square at ({x}, {y})"
-            );
-        }
-    }
+    vjezba5a::check::check_manual_square(&picture, rgb8(CLEAR)).unwrap();
     check_picture(&run).unwrap();
 }
 

@@ -1,9 +1,9 @@
 //! vjezba5b: its own matrices against the manual's tables of chapter 5.2.2, the same picture as
 //! vjezba5a, and figure 5.2b on key Z.
 
-use irg_core::glam::{Mat4, Vec2, Vec3};
+use irg_core::glam::{Mat4, Vec3};
 use irg_core::testing::{self, assert_golden, compare, rgb8, Tolerance};
-use vjezba5a::check::{compare_wires, is_wire, scene_segments, wire_near, Picture};
+use vjezba5a::check::{check_manual_square, compare_wires, scene_segments, Picture};
 use vjezba5a::{MatrixSource, Vjezba5a, CLEAR, DROP_Z};
 use vjezba5b::Vjezba5b;
 
@@ -202,22 +202,7 @@ fn key_r_draws_the_manuals_figure_5_2c_in_a_square() {
     assert!(v.abs_diff_eq(view, 1e-5), "{v} vs {view}");
     assert!(p.abs_diff_eq(projection, 1e-5), "{p} vs {projection}");
     let picture = Picture::new(size.0, size.1, run.image.as_raw());
-    for (_, [x, y, _]) in PROJECTION_TABLE {
-        // Through the viewport by hand: x from 150 over 600 pixels, y from the top over 600.
-        let p = Vec2::new(150.0 + (x + 1.0) * 300.0, (1.0 - y) * 300.0);
-        assert!(
-            wire_near(&picture, p, 1, rgb8(CLEAR)),
-            "no cube corner drawn at the manual's ({x}, {y}) = pixel {p}"
-        );
-    }
-    for y in 0..size.1 {
-        for x in (0..150).chain(750..900) {
-            assert!(
-                !is_wire(&picture, x, y, rgb8(CLEAR)),
-                "drawn outside the square at ({x}, {y})"
-            );
-        }
-    }
+    check_manual_square(&picture, rgb8(CLEAR)).unwrap();
     let segments = scene_segments(scene, view, projection, size);
     compare_wires(&picture, &segments, rgb8(CLEAR), 1.5).unwrap();
     assert_eq!(run.gl_errors(), 0);

@@ -322,11 +322,11 @@ fn key_r_culls_in_the_manuals_square_view() {
     let picture = Picture::new(size.0, size.1, run.image.as_raw());
     compare_wires(&picture, &front, rgb8(CLEAR), 1.5).unwrap();
     for y in 0..size.1 {
-        for x in (0..150).chain(750..900) {
-            assert!(
-                !vjezba5a::check::is_wire(&picture, x, y, rgb8(CLEAR)),
-                "drawn outside the square at ({x}, {y})"
-            );
+        if let Some(x) = (0..150)
+            .chain(750..900)
+            .find(|&x| vjezba5a::check::is_wire(&picture, x, y, rgb8(CLEAR)))
+        {
+            panic!("drawn outside the square at ({x}, {y})");
         }
     }
     assert_eq!(run.gl_errors(), 0);
