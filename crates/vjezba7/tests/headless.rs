@@ -6,6 +6,7 @@ use irg_core::geometry::bezier_tangent;
 use irg_core::glam::{Mat4, Quat, Vec2, Vec3};
 use irg_core::scene::{Camera, Curve, CurveKind};
 use irg_core::testing::{self, assert_golden, near, rgb8, Tolerance};
+use vjezba5a::check::{segment_distance, to_image};
 use vjezba7::{LookMode, Vjezba7, APPROXIMATING, INTERPOLATING, POLYGON};
 
 const SIZE: (u32, u32) = (900, 600);
@@ -110,41 +111,17 @@ fn camera_vp(camera: &Camera, size: (u32, u32)) -> Mat4 {
     Mat4::frustum_rh_gl(-0.5 * aspect, 0.5 * aspect, -0.5, 0.5, 1.0, 100.0) * view
 }
 
-/// Where a point lands in the image (pixel centres at + 0.5, rows from the top); `None` behind
-/// the eye.
-fn project(vp: Mat4, p: Vec3, size: (u32, u32)) -> Option<Vec2> {
-    let clip = vp * p.extend(1.0);
-    if clip.w <= 1e-6 {
-        return None;
-    }
-    let ndc = clip.truncate().truncate() / clip.w;
-    Some(Vec2::new(
-        (ndc.x + 1.0) * 0.5 * size.0 as f32,
-        (1.0 - ndc.y) * 0.5 * size.1 as f32,
-    ))
-}
-
 /// The curve `f` over t in [0, 1] as 400 projected segments (those with an end behind the eye
 /// left out).
 fn projected_polyline(f: impl Fn(f32) -> Vec3, vp: Mat4, size: (u32, u32)) -> Vec<[Vec2; 2]> {
     let steps = 400;
     let points: Vec<Option<Vec2>> = (0..=steps)
-        .map(|i| project(vp, f(i as f32 / steps as f32), size))
+        .map(|i| to_image(vp, f(i as f32 / steps as f32), size))
         .collect();
     points
         .windows(2)
         .filter_map(|w| Some([w[0]?, w[1]?]))
         .collect()
-}
-
-fn segment_distance(p: Vec2, [a, b]: [Vec2; 2]) -> f32 {
-    let ab = b - a;
-    let t = if ab.length_squared() > 0.0 {
-        ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    p.distance(a + t * ab)
 }
 
 /// For the pixels of `color`: the fraction within 2 px of the projected CPU polyline, and the
@@ -889,7 +866,7 @@ fn key_f_fills_the_model() {
                 if i & 2 == 0 { -1.0 } else { 1.0 },
                 if i & 4 == 0 { -1.0 } else { 1.0 },
             );
-            project(vp, c, SIZE).unwrap()
+            to_image(vp, c, SIZE).unwrap()
         })
         .collect();
     let outline = hull(corners);
