@@ -5,6 +5,8 @@ use std::collections::BTreeSet;
 
 use irg_core::glam::{Mat4, Vec2, Vec3};
 
+use irg_core::scene::Transform;
+
 use crate::scene::Lab5Scene;
 
 /// The edges `(i, j)` with `i < j` of triangles given as index triples, each once.
@@ -170,6 +172,27 @@ pub fn is_wire(image: &Picture, x: u32, y: u32, background: [u8; 4]) -> bool {
         .iter()
         .zip(&background[..3])
         .any(|(a, b)| a.abs_diff(*b) > 24)
+}
+
+/// The table of chapter 5.2.3: each movement key and the direction it moves the steered object in
+/// its own (local) frame: right, up and back are local +x, +y, +z (`e` down, `q` up).
+pub const MANUAL_KEY_AXES: [(char, Vec3); 6] = [
+    ('w', Vec3::new(0.0, 0.0, -1.0)),
+    ('s', Vec3::new(0.0, 0.0, 1.0)),
+    ('a', Vec3::new(-1.0, 0.0, 0.0)),
+    ('d', Vec3::new(1.0, 0.0, 0.0)),
+    ('e', Vec3::new(0.0, -1.0, 0.0)),
+    ('q', Vec3::new(0.0, 1.0, 0.0)),
+];
+
+/// A world-space motion in the local frame of `frame` (right, up, back), to compare with
+/// [`MANUAL_KEY_AXES`].
+pub fn in_local_frame(frame: &Transform, motion: Vec3) -> Vec3 {
+    Vec3::new(
+        motion.dot(frame.right()),
+        motion.dot(frame.up()),
+        motion.dot(-frame.forward()),
+    )
 }
 
 /// The manual's check of lab 5.2.2, second step: where frustum(-0.5, 0.5, -0.5, 0.5, 1, 100) ·

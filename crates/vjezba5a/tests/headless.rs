@@ -96,23 +96,10 @@ fn each_key_moves_along_the_manuals_local_axis() {
     };
     let start = Camera::default().transform;
     let step = run.exercise().scene.controls.speed * 0.5;
-    // (key, expected motion in the start frame: right, up, back = local +x, +y, +z)
-    let table = [
-        ('w', Vec3::new(0.0, 0.0, -1.0)),
-        ('s', Vec3::new(0.0, 0.0, 1.0)),
-        ('a', Vec3::new(-1.0, 0.0, 0.0)),
-        ('d', Vec3::new(1.0, 0.0, 0.0)),
-        ('e', Vec3::new(0.0, -1.0, 0.0)),
-        ('q', Vec3::new(0.0, 1.0, 0.0)),
-    ];
-    for (key, expected) in table {
+    for (key, expected) in vjezba5a::check::MANUAL_KEY_AXES {
         run.script(&format!("key r; down {key}; frames 30; up {key}"));
         let delta = run.exercise().scene.camera.transform.position - start.position;
-        let local = Vec3::new(
-            delta.dot(start.right()),
-            delta.dot(start.up()),
-            delta.dot(-start.forward()),
-        );
+        let local = vjezba5a::check::in_local_frame(&start, delta);
         assert!(
             (local - expected * step).length() < 1e-4,
             "key {key}: moved {local} in the local frame, the manual says {}",

@@ -6,7 +6,7 @@ use irg_core::geometry::bezier_tangent;
 use irg_core::glam::{Mat4, Quat, Vec2, Vec3};
 use irg_core::scene::{Camera, Curve, CurveKind};
 use irg_core::testing::{self, assert_golden, near, rgb8, Tolerance};
-use vjezba5a::check::{segment_distance, to_image};
+use vjezba5a::check::{in_local_frame, segment_distance, to_image, MANUAL_KEY_AXES};
 use vjezba7::{LookMode, Vjezba7, APPROXIMATING, INTERPOLATING, POLYGON};
 
 const SIZE: (u32, u32) = (900, 600);
@@ -917,22 +917,11 @@ fn steering_keys_and_mouse_capture() {
     };
     let start = Camera::default().transform;
     let step = run.exercise().controls.speed * 0.5;
-    for (key, expected) in [
-        ('w', Vec3::new(0.0, 0.0, -1.0)),
-        ('s', Vec3::new(0.0, 0.0, 1.0)),
-        ('a', Vec3::new(-1.0, 0.0, 0.0)),
-        ('d', Vec3::new(1.0, 0.0, 0.0)),
-        ('e', Vec3::new(0.0, -1.0, 0.0)),
-        ('q', Vec3::new(0.0, 1.0, 0.0)),
-    ] {
+    for (key, expected) in MANUAL_KEY_AXES {
         run.run.exercise_mut().camera = Camera::default();
         run.script(&format!("down {key}; frames 30; up {key}"));
         let delta = run.exercise().camera.transform.position - start.position;
-        let local = Vec3::new(
-            delta.dot(start.right()),
-            delta.dot(start.up()),
-            delta.dot(-start.forward()),
-        );
+        let local = in_local_frame(&start, delta);
         assert!(
             (local - expected * step).length() < 1e-4,
             "key {key}: moved {local} in the local frame, expected {}",
