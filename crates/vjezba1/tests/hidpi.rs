@@ -6,7 +6,7 @@
 //! These need a real window: `.ci/run` runs them under Xvfb (`cargo test -p vjezba1 --test hidpi
 //! -- --ignored`); the README's `cargo test --workspace` does not.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use image::RgbaImage;
@@ -14,15 +14,6 @@ use irg_core::testing::{compare, Tolerance};
 
 /// The golden script of vjezba1's first segment, in logical pixels.
 const SCRIPT: &str = "click 105 865; click 805 405";
-
-/// A folder of the test's own files, removed when dropped.
-struct Scratch(PathBuf);
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
 
 /// Runs vjezba1 in a window under Xvfb at `factor`; returns its screenshot and the fragments it
 /// printed for the clicks.
@@ -62,12 +53,9 @@ fn doubled(image: &RgbaImage) -> RgbaImage {
 #[test]
 #[ignore = "needs Xvfb; .ci/run runs it"]
 fn scale_factor_two_doubles_the_window_and_the_fragments_and_clicks_keep_their_fragment() {
-    let dir = std::env::temp_dir().join(format!("irg-vjezba1-hidpi-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let scratch = Scratch(dir);
-    let (one, clicks_one) = window_run(&scratch.0, "1");
-    let (two, clicks_two) = window_run(&scratch.0, "2");
+    let scratch = tempfile::tempdir().unwrap();
+    let (one, clicks_one) = window_run(scratch.path(), "1");
+    let (two, clicks_two) = window_run(scratch.path(), "2");
     assert_eq!(
         one.dimensions(),
         (970, 970),
