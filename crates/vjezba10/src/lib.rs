@@ -34,7 +34,7 @@ pub const AMBIENT: Vec3 = Vec3::splat(1.0);
 const DIFFUSE_UNIT: u32 = 0;
 const SHADOW_UNIT: u32 = 1;
 /// Units per second of the light's movement.
-const LIGHT_SPEED: f32 = 3.0;
+pub const LIGHT_SPEED: f32 = 3.0;
 
 /// The fixes of shadow-map artefacts the lectures name, each on a key.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,7 +1,9 @@
 //! The shadow-map artefacts of lab 10 and their fixes, measured: acne on a lit floor without the
 //! bias and none with it, less acne with slope bias or front-face culling, soft edges with PCF and
 //! hard ones, where the CPU's ray casting says, without it, and peter-panning at the base of a cube
-//! resting on the floor as the bias grows.
+//! resting on the floor as the bias grows. Also what the CPU's ray casting says of keys L (each
+//! light shadowed by its own map), M (the overlay's linearised depth) and R (penumbrae narrowing
+//! with the resolution).
 //!
 //! Each floor pixel's lit fraction is read from three renders of the same view: with shadows,
 //! without them (fully lit) and with the light's diffuse and specular at zero (ambient only):
@@ -84,8 +86,18 @@ fn floor_point(ex: &Vjezba10, x: u32, y: u32) -> Option<Vec3> {
 struct Occluders(Vec<(Vec3, Vec3, Vec<[Vec3; 3]>)>);
 
 impl Occluders {
+    /// Every body but the floor (what can shadow it).
     fn of(ex: &Vjezba10) -> Occluders {
-        let bodies = ex.scene.bodies.iter().filter(|b| b.name != "floor");
+        Occluders::where_(ex, |name| name != "floor")
+    }
+
+    /// Every body, the floor too (what a light sees).
+    fn all(ex: &Vjezba10) -> Occluders {
+        Occluders::where_(ex, |_| true)
+    }
+
+    fn where_(ex: &Vjezba10, keep: impl Fn(&str) -> bool) -> Occluders {
+        let bodies = ex.scene.bodies.iter().filter(|b| keep(b.name));
         Occluders(
             bodies
                 .map(|b| {
@@ -120,6 +132,31 @@ impl Occluders {
             enter <= leave && leave > 0.0 && enter < 1.0 && tris.iter().any(|&t| hits(a, d, t))
         })
     }
+
+    /// The distance along the unit `dir` from `origin` to the nearest triangle, if any.
+    fn nearest(&self, origin: Vec3, dir: Vec3) -> Option<f32> {
+        self.0
+            .iter()
+            .flat_map(|(_, _, tris)| tris.iter())
+            .filter_map(|&t| ray_distance(origin, dir, t))
+            .min_by(f32::total_cmp)
+    }
+}
+
+/// Möller-Trumbore: how far along `d` from `origin` the ray meets the triangle (front or back).
+fn ray_distance(origin: Vec3, d: Vec3, [a, b, c]: [Vec3; 3]) -> Option<f32> {
+    let (e1, e2) = (b - a, c - a);
+    let p = d.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-12 {
+        return None;
+    }
+    let s = origin - a;
+    let u = s.dot(p) / det;
+    let q = s.cross(e1);
+    let v = d.dot(q) / det;
+    let t = e2.dot(q) / det;
+    (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some(t)
 }
 
 fn hits(origin: Vec3, d: Vec3, [a, b, c]: [Vec3; 3]) -> bool {
@@ -376,4 +413,204 @@ fn pixel_of(ex: &Vjezba10, p: Vec3) -> (u32, u32) {
         ((ndc.x * 0.5 + 0.5) * SIZE.0 as f32) as u32,
         ((0.5 - ndc.y * 0.5) * SIZE.1 as f32) as u32,
     )
+}
+
+/// Renders with every light's diffuse and specular at zero: the ambient term alone.
+fn ambient_render(run: &mut TestRun<Vjezba10>) -> RgbaImage {
+    let ex = run.run.exercise_mut();
+    let saved = (ex.white, ex.rgb);
+    for s in ex.white.iter_mut().chain(ex.rgb.iter_mut()) {
+        s.diffuse = Vec3::ZERO;
+        s.specular = Vec3::ZERO;
+    }
+    run.script("");
+    let image = run.image.clone();
+    let ex = run.run.exercise_mut();
+    (ex.white, ex.rgb) = saved;
+    run.script("");
+    image
+}
+
+/// Key L, each light with its own map: for each of the red, green and blue spotlights, floor
+/// points inside its cone whose ray to it is blocked by a body (the CPU's ray casting) show its
+/// channel at the ambient level, while another light, whose ray is free, still lights them in its
+/// channel; without the shadow test the first light's channel is lit there too. A light that read
+/// another light's map would shadow the wrong places.
+#[test]
+fn each_coloured_light_casts_its_own_shadows() {
+    let Some(mut run) = start(512) else { return };
+    run.script("key l");
+    assert!(run.exercise().three_lights);
+    assert_eq!(run.exercise().maps().len(), 3);
+    let shadowed = run.image.clone();
+    let ambient = ambient_render(&mut run);
+    run.run.exercise_mut().shadows = false;
+    run.script("");
+    let unshadowed = run.image.clone();
+    run.run.exercise_mut().shadows = true;
+    let ex = run.exercise();
+    let occluders = Occluders::of(ex);
+    let eye = ex.camera.transform.position;
+    let spots = ex.rgb.map(|s| s.view);
+    let inside = |i: usize, p: Vec3| {
+        irg_core::scene::SpotlightView {
+            cutoff: spots[i].cutoff - 2f32.to_radians(),
+            ..spots[i]
+        }
+        .in_cone(p)
+    };
+    let channel = |img: &RgbaImage, x: u32, y: u32, c: usize| i32::from(img.get_pixel(x, y).0[c]);
+    for i in 0..3 {
+        let (mut checked, mut wrong) = (0, Vec::new());
+        for y in (0..SIZE.1).step_by(2) {
+            for x in (0..SIZE.0).step_by(2) {
+                let Some(p) = floor_point(ex, x, y) else {
+                    continue;
+                };
+                if !inside(i, p)
+                    || cpu_shadowed(&occluders, eye, spots[i].position, p, 0.15) != Some(true)
+                {
+                    continue;
+                }
+                let Some(j) = (0..3).find(|&j| {
+                    j != i
+                        && inside(j, p)
+                        && cpu_shadowed(&occluders, eye, spots[j].position, p, 0.15) == Some(false)
+                }) else {
+                    continue;
+                };
+                checked += 1;
+                let (own, other) = (
+                    channel(&shadowed, x, y, i) - channel(&ambient, x, y, i),
+                    channel(&shadowed, x, y, j) - channel(&ambient, x, y, j),
+                );
+                let without = channel(&unshadowed, x, y, i) - channel(&ambient, x, y, i);
+                if own.abs() > 2 || other < 20 || without < 20 {
+                    wrong.push(format!(
+                        "({x},{y}) {p}: light {i} adds {own} (without shadows {without}), light {j} adds {other}"
+                    ));
+                }
+            }
+        }
+        eprintln!("light {i}: {checked} floor samples in its shadow and another light's light");
+        assert!(checked >= 10, "light {i}: only {checked} samples");
+        assert!(
+            wrong.is_empty(),
+            "light {i}: {} of {checked} samples wrong:\n{}",
+            wrong.len(),
+            wrong[..wrong.len().min(8)].join("\n")
+        );
+    }
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Key M, figure 10.2b: the overlay's centre pixel shows the depth map where the ray from the
+/// light through that pixel's map coordinates first meets the scene (the CPU's ray casting),
+/// linearised as overlay.frag says: z the distance along the light's axis, brightness
+/// 1 - (z - near) / (shown far - near), the shown far twice the distance to the aim point. The
+/// pixel left of the overlay and the one below it are the scene's.
+#[test]
+fn the_overlay_shows_the_lights_depth_linearised() {
+    let Some(mut run) = start(512) else { return };
+    let scene = run.image.clone();
+    run.script("key m");
+    assert!(run.exercise().show_map);
+    let ex = run.exercise();
+    let spot = ex.white[0];
+    let side = (SIZE.1 / 3).min(SIZE.0 / 3);
+    let (px, py) = (SIZE.0 - side / 2, side / 2);
+    // The pixel's centre in the overlay's texture coordinates (v up), then in the map's NDC.
+    let u = ((px - (SIZE.0 - side)) as f32 + 0.5) / side as f32;
+    let v = ((side - 1 - py) as f32 + 0.5) / side as f32;
+    let inverse = spot.view.clip_matrix().inverse();
+    let ndc = Vec2::new(2.0 * u - 1.0, 2.0 * v - 1.0);
+    let (a, b) = (
+        inverse.project_point3(ndc.extend(-1.0)),
+        inverse.project_point3(ndc.extend(1.0)),
+    );
+    let dir = (b - a).normalize();
+    let position = spot.view.position;
+    let t = Occluders::all(ex)
+        .nearest(position, dir)
+        .expect("the light sees the scene");
+    let z = (dir * t).dot(spot.view.axis());
+    let (near, far) = (spot.view.near, spot.view.far);
+    let shown_far = (2.0 * (spot.target - position).length()).min(far);
+    let bright = (1.0 - (z - near) / (shown_far - near)).clamp(0.0, 1.0);
+    let want = (bright * 255.0).round() as i32;
+    let got = run.pixel(px, py);
+    eprintln!("overlay centre: depth {z:.3} along the axis, expected {want}, got {got:?}");
+    assert!(
+        got[0] == got[1] && got[1] == got[2] && (i32::from(got[0]) - want).abs() <= 3,
+        "overlay centre {got:?}, expected grey {want} (z {z:.3})"
+    );
+    assert_ne!(
+        scene.get_pixel(px, py).0,
+        got,
+        "the overlay must cover the scene there"
+    );
+    for (x, y) in [(SIZE.0 - side - 1, py), (px, side + 1)] {
+        assert_eq!(
+            run.pixel(x, y),
+            scene.get_pixel(x, y).0,
+            "({x},{y}), outside the overlay, must be the scene"
+        );
+    }
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Key R: the resolution steps 1024 (default), 2048, 256 (wrapping round), 512, 1024, and the
+/// maps follow at the next frame; with PCF (default) the penumbra is about two texels wide, so
+/// at 256 texels the floor shows at least three times as many in-between samples as at 1024,
+/// nearly all of them near a shadow edge by the CPU's ray casting.
+#[test]
+fn key_r_steps_the_resolution_and_the_penumbra_narrows_with_it() {
+    let Some(mut run) = testing::run::<Vjezba10>(Some(SIZE), "") else {
+        return;
+    };
+    assert_eq!(run.exercise().resolution, vjezba10::DEFAULT_RESOLUTION);
+    assert!(run.exercise().fixes.pcf);
+    let ex = run.exercise();
+    let occluders = Occluders::of(ex);
+    let (eye, light) = (ex.camera.transform.position, ex.white[0].view.position);
+    let between = |run: &mut TestRun<Vjezba10>| {
+        let r = render(run);
+        let samples = floor_samples(run, &r);
+        let soft: Vec<Vec3> = samples
+            .iter()
+            .filter(|s| s.3 > 0.1 && s.3 < 0.9)
+            .map(|s| s.2)
+            .collect();
+        let away = soft
+            .iter()
+            .filter(|&&p| cpu_shadowed(&occluders, eye, light, p, 0.12).is_some())
+            .count();
+        (soft.len(), away)
+    };
+    let (at_1024, away_1024) = between(&mut run);
+    let mut at_256 = (0, 0);
+    for resolution in [2048, 256, 512, 1024] {
+        run.script("key r");
+        let ex = run.exercise();
+        assert_eq!(ex.resolution, resolution);
+        assert!(ex.maps().iter().all(|m| m.resolution() == resolution));
+        if resolution == 256 {
+            at_256 = between(&mut run);
+        }
+    }
+    eprintln!(
+        "in-between samples with PCF: {} at 256 ({} away from edges), {at_1024} at 1024 ({away_1024} away)",
+        at_256.0, at_256.1
+    );
+    assert!(at_1024 >= 10, "only {at_1024} in-between samples at 1024");
+    assert!(
+        at_256.0 >= 3 * at_1024,
+        "256: {} vs 1024: {at_1024}",
+        at_256.0
+    );
+    assert!(
+        at_256.1 * 20 <= at_256.0 && away_1024 * 20 <= at_1024.max(20),
+        "in-between samples away from shadow edges: {at_256:?}, {away_1024} of {at_1024}"
+    );
+    assert_eq!(run.gl_errors(), 0);
 }

@@ -1,5 +1,6 @@
 //! vjezba10 on an offscreen context: shadows where the CPU says they fall, ambient only outside the
-//! cone, coloured lights that mix, the keys, and a golden image.
+//! cone, coloured lights that mix, the keys (each flips its switch, the arrows and +/- move every
+//! light), and a golden image.
 
 use irg_core::glam::{Vec3, Vec4Swizzles};
 use irg_core::testing::{self, assert_golden, near, TestRun, Tolerance};
@@ -284,4 +285,94 @@ fn frame_time_with_and_without_the_shadow_pass() {
         run.exercise().resolution,
         with / without
     );
+}
+
+/// B, O, C, P each flip exactly their field of the fixes, X only the shadows, L only the lights,
+/// M only the overlay; each key twice gives back the start.
+#[test]
+fn each_key_flips_exactly_its_switch() {
+    use vjezba10::Fixes;
+    let Some(mut run) = start("") else { return };
+    let state = |ex: &Vjezba10| (ex.fixes, ex.shadows, ex.three_lights, ex.show_map);
+    let start_state = state(run.exercise());
+    let d = Fixes::default();
+    assert_eq!(start_state, (d, true, false, false));
+    let expected = [
+        ("b", (Fixes { bias: !d.bias, ..d }, true, false, false)),
+        (
+            "o",
+            (
+                Fixes {
+                    slope_bias: !d.slope_bias,
+                    ..d
+                },
+                true,
+                false,
+                false,
+            ),
+        ),
+        (
+            "c",
+            (
+                Fixes {
+                    cull_front: !d.cull_front,
+                    ..d
+                },
+                true,
+                false,
+                false,
+            ),
+        ),
+        ("p", (Fixes { pcf: !d.pcf, ..d }, true, false, false)),
+        ("x", (d, false, false, false)),
+        ("l", (d, true, true, false)),
+        ("m", (d, true, false, true)),
+    ];
+    for (key, after) in expected {
+        run.script(&format!("key {key}"));
+        assert_eq!(state(run.exercise()), after, "after key {key}");
+        run.script(&format!("key {key}"));
+        assert_eq!(state(run.exercise()), start_state, "key {key} twice");
+    }
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// The arrows and +/-: held for 10 frames of 1/60 s, each moves the white light and every
+/// coloured one by LIGHT_SPEED·10/60 along its axis (Right +x, Left -x, Down +z, Up -z, + up,
+/// - down); their targets stay and they keep aiming at them.
+#[test]
+fn arrows_and_plus_minus_move_every_light_along_its_axis() {
+    let Some(mut run) = start("") else { return };
+    let step = vjezba10::LIGHT_SPEED * 10.0 / 60.0;
+    for (key, axis) in [
+        ("right", Vec3::X),
+        ("left", Vec3::NEG_X),
+        ("down", Vec3::Z),
+        ("up", Vec3::NEG_Z),
+        ("plus", Vec3::Y),
+        ("minus", Vec3::NEG_Y),
+    ] {
+        let ex = run.exercise();
+        let before: Vec<vjezba10::Spot> = ex.white.iter().chain(&ex.rgb).copied().collect();
+        run.script(&format!("down {key}; frames 10; up {key}"));
+        let ex = run.exercise();
+        for (i, (b, a)) in before
+            .iter()
+            .zip(ex.white.iter().chain(&ex.rgb))
+            .enumerate()
+        {
+            let moved = a.view.position - b.view.position;
+            assert!(
+                (moved - axis * step).length() < 1e-4,
+                "key {key}, light {i}: moved by {moved} instead of {}",
+                axis * step
+            );
+            assert_eq!(a.target, b.target, "key {key}, light {i}: the target moved");
+            assert!(
+                (a.view.axis() - (a.target - a.view.position).normalize()).length() < 1e-5,
+                "key {key}, light {i} no longer aims at its target"
+            );
+        }
+    }
+    assert_eq!(run.gl_errors(), 0);
 }

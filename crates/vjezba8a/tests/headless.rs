@@ -1,5 +1,6 @@
 //! vjezba8a headless: the geometry shader's colour per triangle equals the CPU model at the
-//! triangle's centre, one colour per triangle, random face colours, golden image.
+//! triangle's centre, one colour per triangle, random face colours, the keys' checks of
+//! vjezba8c::checks with constant shading, golden image.
 
 use irg_core::testing::{self, assert_golden, Tolerance};
 use vjezba8a::{ConstantShading, Vjezba8a};
@@ -83,10 +84,4 @@ fn golden_random_face_colours_without_z_buffer() {
     assert_golden("vjezba8a-random-no-z", &run.image, Tolerance::default());
 }
 
-/// The normal matrix (mat3(transpose(inverse(model))), the chapter's hint) with a model that is
-/// turned and scaled non-uniformly: the colours are those of the surface's true normal.
-#[test]
-fn normals_stay_true_under_a_non_uniform_scale() {
-    let compared = checks::assert_normal_matrix_keeps_normals_true::<ConstantShading>();
-    eprintln!("{compared} pixels compared");
-}
+vjezba8c::lab8_key_tests!(ConstantShading);

@@ -168,10 +168,61 @@ fn frame_time_of_the_head_against_an_empty_frame() {
     testing::report_frame_time::<Vjezba8c>((1280, 720), "", 60);
 }
 
-/// The normal matrix (mat3(transpose(inverse(model))), the chapter's hint) with a model that is
-/// turned and scaled non-uniformly: the colours are those of the surface's true normal.
+vjezba8c::lab8_key_tests!(PhongShading);
+
+/// Every arrow (and Shift+Up/Down) moves the light by LIGHT_SPEED·dt along its axis and nothing
+/// else; with L on the first coloured light moves instead and the white one stays.
 #[test]
-fn normals_stay_true_under_a_non_uniform_scale() {
-    let compared = checks::assert_normal_matrix_keeps_normals_true::<PhongShading>();
-    eprintln!("{compared} pixels compared");
+fn arrows_move_the_light_along_their_axes_at_light_speed() {
+    use irg_core::glam::Vec3;
+    let Some(mut run) = testing::run::<Vjezba8c>(Some(checks::SIZE), "") else {
+        return;
+    };
+    // 30 headless frames of 1/60 s.
+    let step = vjezba8c::LIGHT_SPEED * 30.0 / 60.0;
+    let cases = [
+        ("down right", "up right", Vec3::X),
+        ("down left", "up left", Vec3::NEG_X),
+        ("down up", "up up", Vec3::Y),
+        ("down down", "up down", Vec3::NEG_Y),
+        ("down shift; down up", "up up; up shift", Vec3::NEG_Z),
+        ("down shift; down down", "up down; up shift", Vec3::Z),
+    ];
+    for several in [false, true] {
+        if several {
+            run.script("key l");
+        }
+        for (press, release, axis) in cases {
+            let d = run.exercise();
+            let (white, coloured) = (d.light.transform.position, d.coloured);
+            run.script(&format!("{press}; frames 30; {release}"));
+            let d = run.exercise();
+            let (moved_white, moved) = if several {
+                (d.light.transform.position, d.coloured[0].transform.position)
+            } else {
+                (d.light.transform.position, d.light.transform.position)
+            };
+            let start = if several {
+                coloured[0].transform.position
+            } else {
+                white
+            };
+            assert!(
+                (moved - start - axis * step).length() < 1e-4,
+                "`{press}` (lights {}): moved by {} instead of {}",
+                d.lights().len(),
+                moved - start,
+                axis * step
+            );
+            if several {
+                assert_eq!(moved_white, white, "the white light must stay");
+                assert_eq!(
+                    d.coloured[1..],
+                    coloured[1..],
+                    "only the first coloured light moves"
+                );
+            }
+        }
+    }
+    assert_eq!(run.gl_errors(), 0);
 }

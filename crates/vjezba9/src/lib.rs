@@ -22,7 +22,7 @@ use irg_core::scene::{Camera, FpsControls, Light, LightUniforms, Material, Mesh,
 /// The clear colour.
 pub const CLEAR: [f32; 3] = [0.1, 0.1, 0.12];
 /// Radians per second the arrows turn the head.
-const TURN_SPEED: f32 = 1.5;
+pub const TURN_SPEED: f32 = 1.5;
 
 /// Which maps are in use; every field is one key.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

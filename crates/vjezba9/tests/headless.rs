@@ -1,5 +1,6 @@
 //! vjezba9 on an offscreen context: the texture adds detail flat Phong lacks, each map changes the
-//! picture, side by side shows both, and a golden image.
+//! picture, each key flips its map, side by side shows both as separate renders would, the arrows
+//! turn the head, and a golden image.
 
 use image::RgbaImage;
 use irg_core::testing::{self, assert_golden, rgb8, Tolerance};
@@ -96,6 +97,139 @@ fn every_map_changes_the_picture() {
     let all = detail(&run.image);
     run.script("key 3");
     assert!(all > detail(&run.image), "the normal map must add relief");
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Key V, pixel by pixel: the left half of an 840x280 frame is a 420x280 render with no maps
+/// (Kd only), the right half one with the maps in use (here all of them).
+#[test]
+fn side_by_side_halves_equal_separate_renders_without_and_with_the_maps() {
+    let alone = |maps: Maps| {
+        let mut run = testing::run::<Vjezba9>(Some(SIZE), "")?;
+        run.run.exercise_mut().maps = maps;
+        run.script("");
+        assert_eq!(run.gl_errors(), 0);
+        Some(run.image.clone())
+    };
+    let Some(unmapped) = alone(Maps::NONE) else {
+        return;
+    };
+    let mapped = alone(Maps::ALL).unwrap();
+    let mut run = testing::run::<Vjezba9>(Some((840, 280)), "key 1; key 2; key 3; key 4").unwrap();
+    assert!(!run.exercise().side_by_side);
+    run.script("key v");
+    assert!(run.exercise().side_by_side);
+    assert_eq!(run.exercise().maps, Maps::ALL);
+    for (name, x0, reference) in [("left", 0, &unmapped), ("right", 420, &mapped)] {
+        let half = image::imageops::crop_imm(&run.image, x0, 0, 420, 280).to_image();
+        let wrong = half
+            .pixels()
+            .zip(reference.pixels())
+            .filter(|(a, b)| !testing::near(a.0, b.0, 2))
+            .count();
+        assert_eq!(
+            wrong, 0,
+            "{name} half: {wrong} pixels differ from its own render"
+        );
+    }
+    assert!(
+        differing(&unmapped, &mapped) > 1000,
+        "the two halves must differ for the check to mean anything"
+    );
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Left/Right: held for 30 frames of 1/60 s, Right turns the head about +y by TURN_SPEED·0.5
+/// and Left back; the picture is that of the head placed at the angle by hand, not the unturned
+/// one.
+#[test]
+fn arrows_turn_the_head_about_y_at_turn_speed() {
+    use irg_core::glam::Quat;
+    let angle = vjezba9::TURN_SPEED * 30.0 / 60.0;
+    let Some(mut by_hand) = testing::run::<Vjezba9>(Some(SIZE), "") else {
+        return;
+    };
+    by_hand.run.exercise_mut().head.orientation = Quat::from_rotation_y(angle);
+    by_hand.script("");
+    let turned_by_hand = by_hand.image.clone();
+    drop(by_hand);
+    let mut run = testing::run::<Vjezba9>(Some(SIZE), "").unwrap();
+    let unturned = run.image.clone();
+    run.script("down right; frames 30; up right");
+    let q = run.exercise().head.orientation;
+    assert!(
+        q.angle_between(Quat::from_rotation_y(angle)) < 1e-4,
+        "Right: {q} instead of {angle} rad about +y"
+    );
+    let wrong = run
+        .image
+        .pixels()
+        .zip(turned_by_hand.pixels())
+        .filter(|(a, b)| !testing::near(a.0, b.0, 1))
+        .count();
+    assert_eq!(wrong, 0, "the picture is not that of the turned head");
+    assert!(
+        differing(&unturned, &run.image) > 1000,
+        "turning the head must change the picture"
+    );
+    run.script("down left; frames 30; up left");
+    let q = run.exercise().head.orientation;
+    assert!(
+        q.angle_between(Quat::IDENTITY) < 1e-4,
+        "Left must turn back: {q}"
+    );
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Each of T, 1, 2, 3, 4 flips exactly its field of the maps (and again back), V only the side by
+/// side view.
+#[test]
+fn each_map_key_flips_exactly_its_field() {
+    let Some(mut run) = testing::run::<Vjezba9>(Some(SIZE), "") else {
+        return;
+    };
+    let base = Maps::BASE;
+    let flipped: [(&str, Maps); 5] = [
+        (
+            "t",
+            Maps {
+                diffuse: false,
+                ..base
+            },
+        ),
+        ("1", Maps { ao: true, ..base }),
+        (
+            "2",
+            Maps {
+                gloss: true,
+                ..base
+            },
+        ),
+        (
+            "3",
+            Maps {
+                normal: true,
+                ..base
+            },
+        ),
+        (
+            "4",
+            Maps {
+                parallax: true,
+                ..base
+            },
+        ),
+    ];
+    for (key, expected) in flipped {
+        run.script(&format!("key {key}"));
+        assert_eq!(run.exercise().maps, expected, "after key {key}");
+        assert!(!run.exercise().side_by_side, "key {key}");
+        run.script(&format!("key {key}"));
+        assert_eq!(run.exercise().maps, base, "key {key} twice");
+    }
+    run.script("key v");
+    assert!(run.exercise().side_by_side);
+    assert_eq!(run.exercise().maps, base);
     assert_eq!(run.gl_errors(), 0);
 }
 

@@ -1,5 +1,6 @@
-//! What each extra map of lab 9 does, on a flat textured quad whose maps the test writes itself,
-//! against a CPU evaluation of the Phong model written here (not the program's): ambient
+//! What each map of lab 9 does, on a flat textured quad whose maps the test writes itself, against
+//! a CPU evaluation of the Phong model written here (not the program's): the diffuse texture
+//! replaces Kd by the texel at (u, v), the right way up (key T); ambient
 //! occlusion darkens only the ambient term and only where the map is dark; the glossiness map sets
 //! the highlight's exponent texel by texel; the normal map turns the normal in the tangent frame,
 //! the right way also where the UVs are mirrored; parallax mapping shifts the texture by the view
@@ -122,6 +123,22 @@ fn assert_matches(
     what: &str,
     expected: impl Fn(Vec3, f32) -> Vec3,
 ) -> usize {
+    assert_matches_where(
+        run,
+        what,
+        |uv| (uv.x - 0.5).abs() < 0.06,
+        |p, uv| expected(p, uv.x),
+    )
+}
+
+/// Compares every 6th pixel on the quad, except where `skip(uv)`, with `expected(p, uv)`, 8-bit
+/// within 2; returns how many were compared.
+fn assert_matches_where(
+    run: &TestRun<Vjezba9>,
+    what: &str,
+    skip: impl Fn(Vec2) -> bool,
+    expected: impl Fn(Vec3, Vec2) -> Vec3,
+) -> usize {
     let camera = run.exercise().camera;
     let mut compared = 0;
     let mut wrong = Vec::new();
@@ -130,16 +147,17 @@ fn assert_matches(
             let Some(p) = on_quad(&camera, px, py) else {
                 continue;
             };
-            let u = (p.x + 1.0) / 2.0;
-            if (u - 0.5).abs() < 0.06 {
+            let uv = (p.truncate() + Vec2::ONE) / 2.0;
+            if skip(uv) {
                 continue;
             }
             compared += 1;
-            let want = (expected(p, u) * 255.0).round();
+            let want = (expected(p, uv) * 255.0).round();
             let got = run.pixel(px, py);
             if (0..3).any(|i| (f32::from(got[i]) - want[i]).abs() > 2.0) {
                 wrong.push(format!(
-                    "({px},{py}) u {u:.2}: got {got:?}, expected {want}"
+                    "({px},{py}) uv {:.2} {:.2}: got {got:?}, expected {want}",
+                    uv.x, uv.y
                 ));
             }
         }
@@ -334,4 +352,52 @@ fn parallax_shifts_the_texture_by_the_view_direction() {
     let shift = edges[1] - edges[0];
     // The eye is at +x: the texture is sampled further toward +u, so its edge is seen toward -x.
     assert!(shift <= -3, "parallax moved the edge by {shift} pixels");
+}
+
+/// Key T, the lab's task: with the texture on, kd is the `map_Kd` texel at the fragment's (u, v),
+/// off it is the material's Kd (here not 1, so the two differ everywhere). The texture has four
+/// quadrants of their own colour, so a texture seen upside down in v (rows not flipped, or
+/// flipped twice) or mirrored in u puts the wrong colour on every quadrant.
+#[test]
+fn key_t_takes_kd_from_the_texel_at_uv_and_kd_without_it() {
+    let dir = Scratch::new("diffuse");
+    // (u < 0.5, v < 0.5), (u >= 0.5, v < 0.5), (u < 0.5, v >= 0.5), (u >= 0.5, v >= 0.5).
+    let quadrants: [[u8; 3]; 4] = [[200, 40, 40], [40, 200, 40], [40, 40, 200], [200, 200, 40]];
+    // Files store the top row (v = 1) first.
+    RgbaImage::from_fn(64, 64, |x, y| {
+        let [r, g, b] = quadrants[usize::from(x >= 32) + 2 * usize::from(y < 32)];
+        Rgba([r, g, b, 255])
+    })
+    .save(dir.path("diffuse.png"))
+    .unwrap();
+    let mtl = "Ka 0.2 0.2 0.2\nKd 0.3 0.5 0.7\nKs 0.3 0.3 0.3\nNs 10\nmap_Kd diffuse.png\n";
+    let model = quad(&dir, false, mtl);
+    let Some(mut run) = run_quad(model, Maps::BASE, front_light()) else {
+        return;
+    };
+    assert!(run.exercise().has_diffuse_map);
+    let (eye, light) = (
+        run.exercise().camera.transform.position,
+        run.exercise().light,
+    );
+    let shade = |kd: Vec3| Shade {
+        ka: Vec3::splat(0.2),
+        kd,
+        ks: Vec3::splat(0.3),
+        shininess: 10.0,
+        ao: 1.0,
+    };
+    let near_a_border = |uv: Vec2| (uv - Vec2::splat(0.5)).abs().min_element() < 0.06;
+    let texel = |uv: Vec2| {
+        let q = quadrants[usize::from(uv.x >= 0.5) + 2 * usize::from(uv.y >= 0.5)];
+        Vec3::from(q.map(|c| f32::from(c) / 255.0))
+    };
+    assert_matches_where(&run, "T on: kd = texel(u, v)", near_a_border, |p, uv| {
+        phong(&light, &shade(texel(uv)), p, Vec3::Z, eye)
+    });
+    run.script("key t");
+    assert_eq!(run.exercise().maps, Maps::NONE);
+    assert_matches_where(&run, "T off: kd = Kd", near_a_border, |p, _| {
+        phong(&light, &shade(Vec3::new(0.3, 0.5, 0.7)), p, Vec3::Z, eye)
+    });
 }
