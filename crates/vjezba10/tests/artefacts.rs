@@ -10,6 +10,9 @@
 //! lit = (shadowed - ambient) / (full - ambient), 1 for a lit fragment and 0 for a shadowed one,
 //! whatever the floor's texture there.
 
+mod common;
+
+use common::{ambient_only, pixel_of};
 use image::RgbaImage;
 use irg_core::glam::{Mat4, Vec2, Vec3};
 use irg_core::testing::{self, TestRun};
@@ -384,7 +387,7 @@ fn peter_panning_grows_with_the_bias_at_the_base_of_a_resting_wall() {
         let r = render(&mut run);
         let ex = run.exercise();
         let first = steps.iter().position(|p| {
-            let (x, y) = pixel_of(ex, *p);
+            let (x, y) = pixel_of(ex, *p, SIZE);
             r.lit(x, y).is_some_and(|lit| lit < 0.5)
         });
         gaps.push(first.map_or(f32::INFINITY, |i| i as f32 * step));
@@ -404,33 +407,6 @@ fn peter_panning_grows_with_the_bias_at_the_base_of_a_resting_wall() {
     );
 }
 
-fn pixel_of(ex: &Vjezba10, p: Vec3) -> (u32, u32) {
-    let clip =
-        ex.camera.perspective_matrix(SIZE.0, SIZE.1) * ex.camera.view_matrix() * p.extend(1.0);
-    let ndc = clip.truncate() / clip.w;
-    assert!(ndc.x.abs() < 1.0 && ndc.y.abs() < 1.0, "{p} is off screen");
-    (
-        ((ndc.x * 0.5 + 0.5) * SIZE.0 as f32) as u32,
-        ((0.5 - ndc.y * 0.5) * SIZE.1 as f32) as u32,
-    )
-}
-
-/// Renders with every light's diffuse and specular at zero: the ambient term alone.
-fn ambient_render(run: &mut TestRun<Vjezba10>) -> RgbaImage {
-    let ex = run.run.exercise_mut();
-    let saved = (ex.white, ex.rgb);
-    for s in ex.white.iter_mut().chain(ex.rgb.iter_mut()) {
-        s.diffuse = Vec3::ZERO;
-        s.specular = Vec3::ZERO;
-    }
-    run.script("");
-    let image = run.image.clone();
-    let ex = run.run.exercise_mut();
-    (ex.white, ex.rgb) = saved;
-    run.script("");
-    image
-}
-
 /// Key L, each light with its own map: for each of the red, green and blue spotlights, floor
 /// points inside its cone whose ray to it is blocked by a body (the CPU's ray casting) show its
 /// channel at the ambient level, while another light, whose ray is free, still lights them in its
@@ -443,7 +419,7 @@ fn each_coloured_light_casts_its_own_shadows() {
     assert!(run.exercise().three_lights);
     assert_eq!(run.exercise().maps().len(), 3);
     let shadowed = run.image.clone();
-    let ambient = ambient_render(&mut run);
+    let ambient = ambient_only(&mut run);
     run.run.exercise_mut().shadows = false;
     run.script("");
     let unshadowed = run.image.clone();

@@ -2,26 +2,16 @@
 //! cone, coloured lights that mix, the keys (each flips its switch, the arrows and +/- move every
 //! light), and a golden image.
 
-use irg_core::glam::{Vec3, Vec4Swizzles};
+mod common;
+
+use common::{ambient_only, pixel_of};
+use irg_core::glam::Vec3;
 use irg_core::testing::{self, assert_golden, near, TestRun, Tolerance};
 use vjezba10::Vjezba10;
 
 const SIZE: (u32, u32) = (320, 180);
 /// Enough for the test's shadows, cheap on llvmpipe.
 const TEST_RESOLUTION: u32 = 512;
-
-/// The image pixel (origin top-left) where the camera sees a world point.
-fn pixel_of(ex: &Vjezba10, p: Vec3, (w, h): (u32, u32)) -> (u32, u32) {
-    let clip = ex.camera.perspective_matrix(w, h) * ex.camera.view_matrix() * p.extend(1.0);
-    let ndc = clip.xyz() / clip.w;
-    assert!(
-        ndc.x.abs() < 1.0 && ndc.y.abs() < 1.0,
-        "{p} is off screen: {ndc}"
-    );
-    let x = (ndc.x * 0.5 + 0.5) * w as f32;
-    let y = (0.5 - ndc.y * 0.5) * h as f32;
-    (x as u32, y as u32)
-}
 
 /// Where a ray from the light through `p` meets the floor (y = 0).
 fn on_floor_behind(light: Vec3, p: Vec3) -> Vec3 {
@@ -38,22 +28,6 @@ fn start(script: &str) -> Option<TestRun<Vjezba10>> {
     run.run.exercise_mut().resolution = TEST_RESOLUTION;
     run.script(script);
     Some(run)
-}
-
-/// Renders with every light's diffuse and specular at zero: what "ambient only" looks like.
-fn ambient_only(run: &mut TestRun<Vjezba10>) -> image::RgbaImage {
-    let ex = run.run.exercise_mut();
-    let saved = (ex.white, ex.rgb);
-    for s in ex.white.iter_mut().chain(ex.rgb.iter_mut()) {
-        s.diffuse = Vec3::ZERO;
-        s.specular = Vec3::ZERO;
-    }
-    run.script("");
-    let image = run.image.clone();
-    let ex = run.run.exercise_mut();
-    (ex.white, ex.rgb) = saved;
-    run.script("");
-    image
 }
 
 #[test]
