@@ -124,7 +124,8 @@ pub struct Tolerance {
 impl Default for Tolerance {
     /// Rasterisers differ in rounding by a pixel at edges and by a few levels in colour; the
     /// one-pixel neighbourhood and 8/255 absorb that, and 0.5 % of what is drawn still catches a
-    /// missing 1-pixel line in a sparse wireframe (test `golden_comparison_sees_what_is_drawn`).
+    /// missing 1-pixel line in a sparse wireframe (the `golden_comparison_sees_*` tests of
+    /// vjezba5a, vjezba6 and vjezba7).
     fn default() -> Self {
         Tolerance {
             channel: 8,
@@ -136,6 +137,19 @@ impl Default for Tolerance {
 /// Where golden images live: `tests/golden/` of the workspace.
 pub fn golden_dir() -> PathBuf {
     crate::assets::workspace_root().join("tests").join("golden")
+}
+
+/// Reads `tests/golden/<name>.png` (tests that check the comparison on a golden picture); a
+/// missing or unreadable file panics with its path and what to do.
+pub fn read_golden(name: &str) -> RgbaImage {
+    let path = golden_dir().join(format!("{name}.png"));
+    match image::open(&path) {
+        Ok(i) => i.to_rgba8(),
+        Err(e) => panic!(
+            "golden image {} cannot be read ({e}); run `cargo xtask bless` to create it",
+            path.display()
+        ),
+    }
 }
 
 /// Compares `image` with `tests/golden/<name>.png` by [`compare`]. On a mismatch writes
@@ -167,9 +181,14 @@ pub fn assert_golden(name: &str, image: &RgbaImage, tolerance: Tolerance) {
         ),
     };
     let report = compare(&expected, image, tolerance);
+    let actual = dir.join(format!("{name}-actual.png"));
+    let diff = dir.join(format!("{name}-diff.png"));
+    if report.is_ok() {
+        // The pictures of an earlier failure would only mislead now.
+        let _ = std::fs::remove_file(&actual);
+        let _ = std::fs::remove_file(&diff);
+    }
     if let Err(msg) = report {
-        let actual = dir.join(format!("{name}-actual.png"));
-        let diff = dir.join(format!("{name}-diff.png"));
         let _ = image.save(&actual);
         let _ = diff_image(&expected, image).save(&diff);
         panic!(
@@ -298,7 +317,8 @@ pub fn with_noise(image: &RgbaImage, amplitude: u8) -> RgbaImage {
 
 /// Checks [`compare`] against a picture and a copy with one thin feature erased (`erase` says
 /// which pixels; they get the background colour): the copy must fail, the picture shifted by one
-/// pixel or with +-8/255 noise must pass. Used by the labs on their sparse golden pictures.
+/// pixel or with +-8/255 noise must pass (the latter holds while the channel tolerance is at least
+/// 8, which it pins). Used by the labs on their sparse golden pictures.
 pub fn assert_comparison_sees(
     image: &RgbaImage,
     tolerance: Tolerance,
@@ -471,7 +491,16 @@ mod tests {
             }
         )
         .is_err());
-        // Extra content counts too.
+        // Extra content counts too: a green row beside the line, where the reference has
+        // background, matches nothing in the reference (no reference pixel is missing: each
+        // background pixel beside the line finds background within one pixel).
+        let mut extra = a.clone();
+        (5..25).for_each(|x| extra.put_pixel(x, 6, Rgba([40, 200, 40, 255])));
+        let err = compare(&a, &extra, Tolerance::default()).unwrap_err();
+        assert!(
+            err.starts_with("0 reference pixels") && err.contains("and 20 picture pixels"),
+            "{err}"
+        );
         assert!(compare(&blank, &a, Tolerance::default()).is_err());
         // The budget is a fraction of the drawn pixels, not of the frame's 300: the 20 missing
         // line pixels count, and the 20 background pixels in their place count too.
@@ -480,6 +509,14 @@ mod tests {
             budget: 2.0,
         };
         assert!(compare(&a, &blank, loose).is_ok());
+        let tighter = Tolerance {
+            channel: 8,
+            budget: 1.5,
+        };
+        assert!(
+            compare(&a, &blank, tighter).is_err(),
+            "both ways are counted"
+        );
         let c = RgbaImage::new(5, 5);
         assert!(compare(&a, &c, Tolerance::default())
             .unwrap_err()

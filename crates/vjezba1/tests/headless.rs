@@ -5,7 +5,7 @@ use std::collections::BTreeSet;
 
 use irg_core::gl::fragment_centre_in_window;
 use irg_core::glam::IVec2;
-use irg_core::raster::{bresenham_float, ClipRect, Color, DEFAULT_FRAGMENT_PX};
+use irg_core::raster::{ClipRect, Color, DEFAULT_FRAGMENT_PX};
 use irg_core::testing::{self, assert_golden, TestRun, Tolerance};
 use vjezba1::{LineAlgorithm, LinePlan, Vjezba1, BORDER_COLOR, LINE_COLOR, PENDING_COLOR};
 
@@ -45,12 +45,39 @@ fn fragments_of(run: &TestRun<Vjezba1>, c: Color, (w, h): (i32, i32)) -> Fragmen
         .collect()
 }
 
+/// The fragments Bresenham's algorithm lights for segment a-b, by their closed form rather than
+/// by stepping (so a bug in the program's stepping shows): every fragment along the longer axis,
+/// walked from the end with the smaller coordinate there, and across it the ideal line's offset
+/// k·d_minor/d_major rounded, a tie (exactly half-way) away from that end, which is what the
+/// decision `e >= 0` does. With `clip`, those outside are dropped.
 fn bresenham(a: (i32, i32), b: (i32, i32), clip: Option<ClipRect>) -> Fragments {
-    let mut s = Fragments::new();
-    bresenham_float(IVec2::from(a), IVec2::from(b), clip, |x, y| {
-        s.insert((x, y));
-    });
-    s
+    let (dx, dy) = (i64::from(b.0 - a.0), i64::from(b.1 - a.1));
+    let x_major = dx.abs() >= dy.abs();
+    // (major, minor) coordinates of a point.
+    let split = |p: (i32, i32)| if x_major { (p.0, p.1) } else { (p.1, p.0) };
+    let (start, end) = if split(a).0 <= split(b).0 {
+        (a, b)
+    } else {
+        (b, a)
+    };
+    let ((m0, n0), (m1, n1)) = (split(start), split(end));
+    let (len, rise) = (i64::from(m1 - m0), i64::from(n1 - n0));
+    (0..=len)
+        .map(|k| {
+            let offset = if len == 0 {
+                0
+            } else {
+                (2 * rise.abs() * k + len).div_euclid(2 * len) * rise.signum()
+            };
+            let (m, n) = (m0 + k as i32, n0 + offset as i32);
+            if x_major {
+                (m, n)
+            } else {
+                (n, m)
+            }
+        })
+        .filter(|&(x, y)| clip.is_none_or(|r| r.contains(x, y)))
+        .collect()
 }
 
 const SEGMENTS: [Clicks; 3] = [

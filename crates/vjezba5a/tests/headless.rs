@@ -458,9 +458,7 @@ fn golden_comparison_sees_the_x_axis() {
     let (view, projection) = run.exercise().view_projection(size);
     let end = |x: f32| to_image(projection * view, Vec3::new(x, 0.0, 0.0), size).unwrap();
     let axis = [end(1.6), end(2.5)];
-    let golden = image::open(testing::golden_dir().join("vjezba5a.png"))
-        .unwrap()
-        .to_rgba8();
+    let golden = testing::read_golden("vjezba5a");
     testing::assert_comparison_sees(&golden, Tolerance::default(), |x, y, p| {
         let centre = irg_core::glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
         vjezba5a::check::segment_distance(centre, axis) < 1.5 && p[0] > 120 && p[1] < 90

@@ -203,7 +203,15 @@ fn front_segments(
             .map(|p| m.transform_point3(*p))
             .collect();
         let faces = front_faces(&world, mesh.indices(), eye, vp).unwrap();
-        assert_eq!(faces.scene, faces.projected, "body {body}");
+        let differ: Vec<usize> = (0..faces.scene.len())
+            .filter(|&i| faces.scene[i] != faces.projected[i])
+            .collect();
+        assert!(
+            differ.is_empty(),
+            "body {body}: algorithms 1 and 3 disagree on the CPU for {} faces, the first {:?}",
+            differ.len(),
+            &differ[..differ.len().min(5)]
+        );
         let front = unique_edges(
             triangles(mesh.indices())
                 .zip(&faces.scene)
@@ -340,9 +348,7 @@ fn golden_comparison_sees_one_edge() {
     let Some(run) = testing::run::<Vjezba6>(Some(size), "") else {
         return;
     };
-    let golden = image::open(testing::golden_dir().join("vjezba6.png"))
-        .unwrap()
-        .to_rgba8();
+    let golden = testing::read_golden("vjezba6");
     let scene = &run.exercise().scene;
     let vp = scene.projection_matrix(size) * scene.view_matrix();
     let edges = unique_edges(triangles(scene.mesh().indices()));
@@ -362,7 +368,7 @@ fn golden_comparison_sees_one_edge() {
     let longest = *drawn
         .iter()
         .max_by(|a, b| a[0].distance(a[1]).total_cmp(&b[0].distance(b[1])))
-        .unwrap();
+        .expect("no edge of the golden picture is drawn");
     let others: Vec<[Vec2; 2]> = drawn.iter().copied().filter(|s| *s != longest).collect();
     testing::assert_comparison_sees(&golden, Tolerance::default(), |x, y, _| {
         let c = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
@@ -559,10 +565,6 @@ fn culling_is_right_for_faces_crossing_the_eye_plane_or_behind_the_eye() {
                     continue;
                 }
                 let clip = [a, b, c].map(|p| vp * p.extend(1.0));
-                let ws = clip.map(|v| v.w);
-                if ws.iter().any(|w| *w <= 0.0) && ws.iter().any(|w| *w > 0.0) {
-                    crossing += 1;
-                }
                 let visible = clip_to_near(clip);
                 if visible.len() < 3 {
                     continue;
@@ -572,6 +574,11 @@ fn culling_is_right_for_faces_crossing_the_eye_plane_or_behind_the_eye() {
                     continue;
                 }
                 assert_eq!(gpu[f], area > 0.0, "projection space, face {f}, eye {eye}");
+                // Counted only when compared: a face with vertices on both sides of the eye.
+                let ws = clip.map(|v| v.w);
+                if ws.iter().any(|w| *w <= 0.0) && ws.iter().any(|w| *w > 0.0) {
+                    crossing += 1;
+                }
             }
         }
     }

@@ -467,9 +467,12 @@ fn n_point_curve_passes_through_every_point() {
 /// the comparison; a one-pixel shift or noise passes.
 #[test]
 fn golden_comparison_sees_the_curve() {
-    let golden = image::open(testing::golden_dir().join("vjezba7.png"))
-        .unwrap()
-        .to_rgba8();
+    // Holding a run takes the GL lock, so `golden_images` cannot be rewriting the file (under
+    // `cargo xtask bless`) while it is read.
+    let Some(_lock) = testing::run::<Vjezba7>(Some((16, 16)), "") else {
+        return;
+    };
+    let golden = testing::read_golden("vjezba7");
     testing::assert_comparison_sees(&golden, Tolerance::default(), |_, _, p| {
         near(p, rgb8(INTERPOLATING), 6)
     });
@@ -781,11 +784,17 @@ fn slerp_interpolates_the_stored_orientations_piece_by_piece() {
     let points = run.exercise().points().to_vec();
     let mut pieces = [false; 3];
     let mut previous = 0.0;
-    loop {
+    // Enough steps of 7 frames for the whole flight at its speed, and a few more: a flight that
+    // stopped or clamped at the end fails below instead of looping for ever.
+    let speed = run.exercise().speed;
+    let steps = (length_of_cubic(&points) / speed * 60.0 / 7.0) as usize + 5;
+    let mut wrapped = false;
+    for _ in 0..steps {
         run.script("frames 7");
         let ex = run.exercise();
-        let flown = ex.flight.unwrap();
+        let flown = ex.flight.expect("the flight stopped");
         if flown < previous {
+            wrapped = true;
             break;
         }
         previous = flown;
@@ -806,6 +815,7 @@ fn slerp_interpolates_the_stored_orientations_piece_by_piece() {
             pieces[i] = true;
         }
     }
+    assert!(wrapped, "the flight never started over");
     assert_eq!(pieces, [true; 3], "the middle of every piece is checked");
     // A third L goes back to looking at the origin.
     run.script("key l; frames 3");

@@ -26,9 +26,7 @@ fn back_lit_surface_gets_only_ambient_light() {
 fn one_colour_per_triangle() {
     // The quad's two triangles: every pixel inside one of them has the same colour, and the two
     // triangles differ (their centres see the light under different angles).
-    let Some(mut run) =
-        testing::run_with_model::<Vjezba8a>(Some(checks::SIZE), Some(checks::quad_model()), "")
-    else {
+    let Some(mut run) = checks::run_on::<Vjezba8a>(checks::quad_model(), "") else {
         return;
     };
     checks::quad_scene(run.run.exercise_mut());

@@ -19,7 +19,7 @@ pub const SIZE: (u32, u32) = (200, 200);
 /// A flat quad [-1, 1]^2 in the plane z = 0, facing +z, written to the temp folder as an OBJ (what
 /// a student would pass on the command line). Each call writes its own file: tests run in parallel
 /// threads, and one thread must not rewrite the file another is importing.
-pub fn quad_model() -> PathBuf {
+pub fn quad_model() -> TempModel {
     write_obj(
         "quad",
         "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n",
@@ -28,7 +28,7 @@ pub fn quad_model() -> PathBuf {
 
 /// A flat quad in the plane x + z = 0, facing (1, 0, 1), with that normal in the file: tilted
 /// against the axes, so that a non-uniform scale changes its normal's direction.
-pub fn tilted_quad_model() -> PathBuf {
+pub fn tilted_quad_model() -> TempModel {
     write_obj(
         "tilted-quad",
         "v -0.7 -1 0.7\nv 0.7 -1 -0.7\nv 0.7 1 -0.7\nv -0.7 1 0.7\nvn 0.7071 0 0.7071\n\
@@ -36,9 +36,25 @@ pub fn tilted_quad_model() -> PathBuf {
     )
 }
 
+/// A model file a check wrote into the temp folder; removed when dropped.
+pub struct TempModel(PathBuf);
+
+impl TempModel {
+    /// Where the file is.
+    pub fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl Drop for TempModel {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
 /// Writes `obj` to its own file in the temp folder (tests run in parallel threads, and one thread
 /// must not rewrite the file another is importing).
-fn write_obj(name: &str, obj: &str) -> PathBuf {
+fn write_obj(name: &str, obj: &str) -> TempModel {
     static NEXT: AtomicU32 = AtomicU32::new(0);
     let n = NEXT.fetch_add(1, Ordering::Relaxed);
     let path = std::env::temp_dir().join(format!(
@@ -46,7 +62,16 @@ fn write_obj(name: &str, obj: &str) -> PathBuf {
         std::process::id()
     ));
     std::fs::write(&path, obj).unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
-    path
+    TempModel(path)
+}
+
+/// Runs `E` on a model a check wrote (see [`testing::run_with_model`]); the exercise imports it
+/// when it starts, so the file is removed as soon as the run exists.
+pub fn run_on<E: irg_core::Exercise>(
+    model: TempModel,
+    script: &str,
+) -> Option<testing::TestRun<E>> {
+    testing::run_with_model::<E>(Some(SIZE), Some(model.path().to_path_buf()), script)
 }
 
 /// Where the normals of [`expected`]'s prediction come from.
@@ -278,9 +303,7 @@ pub fn assert_normal_matrix_keeps_normals_true<M: Method>() -> usize {
         return compared;
     }
     // The test can fail: with mat3(model) the centre would look different.
-    let Some(mut run) =
-        testing::run_with_model::<ShadingDemo<M>>(Some(SIZE), Some(tilted_quad_model()), "")
-    else {
+    let Some(mut run) = run_on::<ShadingDemo<M>>(tilted_quad_model(), "") else {
         return compared;
     };
     let demo = run.run.exercise_mut();
@@ -301,12 +324,11 @@ pub fn assert_normal_matrix_keeps_normals_true<M: Method>() -> usize {
 /// Renders `model` in the quad scene with `setup` applied after [`quad_scene`] and compares a grid
 /// of pixels with the CPU model using `normals` (see [`assert_quad_matches_cpu`]).
 fn assert_model_matches_cpu<M: Method>(
-    model: PathBuf,
+    model: TempModel,
     normals: Normals,
     setup: impl Fn(&mut ShadingDemo<M>),
 ) -> usize {
-    let Some(mut run) = testing::run_with_model::<ShadingDemo<M>>(Some(SIZE), Some(model), "")
-    else {
+    let Some(mut run) = run_on::<ShadingDemo<M>>(model, "") else {
         return 0;
     };
     let demo = run.run.exercise_mut();
@@ -376,9 +398,7 @@ pub fn assert_grid_matches<M: Method>(
 
 /// A light behind the quad: every pixel shows only the ambient term Ia * ka.
 pub fn assert_back_lit_is_ambient_only<M: Method>() {
-    let Some(mut run) =
-        testing::run_with_model::<ShadingDemo<M>>(Some(SIZE), Some(quad_model()), "")
-    else {
+    let Some(mut run) = run_on::<ShadingDemo<M>>(quad_model(), "") else {
         return;
     };
     let demo = run.run.exercise_mut();
@@ -540,9 +560,7 @@ fn quad_pixels<M: Method>(demo: &ShadingDemo<M>, step: usize) -> Vec<(u32, u32)>
 /// add up to the render of 0, pixel by pixel. Returns the quad pixels compared.
 pub fn assert_components_add_up<M: Method>() -> usize {
     use irg_core::scene::Components;
-    let Some(mut run) =
-        testing::run_with_model::<ShadingDemo<M>>(Some(SIZE), Some(quad_model()), "")
-    else {
+    let Some(mut run) = run_on::<ShadingDemo<M>>(quad_model(), "") else {
         return 0;
     };
     quad_scene(run.run.exercise_mut());
@@ -611,9 +629,7 @@ pub fn assert_components_add_up<M: Method>() -> usize {
 /// pixel by pixel; X cycles clamp, scale, Reinhard, clamp and changes nothing else.
 pub fn assert_tone_maps_of_an_overflowing_sum<M: Method>() {
     use irg_core::scene::ToneMap;
-    let Some(mut run) =
-        testing::run_with_model::<ShadingDemo<M>>(Some(SIZE), Some(quad_model()), "")
-    else {
+    let Some(mut run) = run_on::<ShadingDemo<M>>(quad_model(), "") else {
         return;
     };
     let demo = run.run.exercise_mut();
@@ -755,7 +771,7 @@ pub fn assert_random_colours_are_the_hash<M: Method>() -> (usize, usize) {
 
 /// Two parallel quads facing the eye, the near one (z = 0.5) first in the file and the far one
 /// (z = -0.5) second, the far one hidden behind the near one.
-pub fn two_quads_model() -> PathBuf {
+pub fn two_quads_model() -> TempModel {
     write_obj(
         "two-quads",
         "v -1 -1 0.5\nv 1 -1 0.5\nv 1 1 0.5\nv -1 1 0.5\n\
@@ -768,9 +784,7 @@ pub fn two_quads_model() -> PathBuf {
 /// triangle), without it the far quad's wherever it covers the pixel (the last one drawn), each
 /// compared with the CPU model; the two differ visibly on many pixels.
 pub fn assert_z_buffer_keeps_the_nearest_quad<M: Method>() {
-    let Some(mut run) =
-        testing::run_with_model::<ShadingDemo<M>>(Some(SIZE), Some(two_quads_model()), "")
-    else {
+    let Some(mut run) = run_on::<ShadingDemo<M>>(two_quads_model(), "") else {
         return;
     };
     quad_scene(run.run.exercise_mut());
@@ -808,9 +822,7 @@ pub fn assert_z_buffer_keeps_the_nearest_quad<M: Method>() {
 /// Key B on the quad seen from behind: with culling (the default) it is not drawn, every pixel
 /// it covers shows the background; without, it is lit as the CPU model says.
 pub fn assert_culling_hides_a_quad_seen_from_behind<M: Method>() {
-    let Some(mut run) =
-        testing::run_with_model::<ShadingDemo<M>>(Some(SIZE), Some(quad_model()), "")
-    else {
+    let Some(mut run) = run_on::<ShadingDemo<M>>(quad_model(), "") else {
         return;
     };
     let demo = run.run.exercise_mut();
@@ -844,7 +856,7 @@ pub fn assert_culling_hides_a_quad_seen_from_behind<M: Method>() {
 
 /// The quad with a deliberately wrong normal in its file, (-0.6, 0, 0.8) instead of its plane's
 /// (0, 0, 1).
-pub fn wrong_normal_quad_model() -> PathBuf {
+pub fn wrong_normal_quad_model() -> TempModel {
     write_obj(
         "wrong-normal-quad",
         "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvn -0.6 0 0.8\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n",
@@ -856,9 +868,7 @@ pub fn wrong_normal_quad_model() -> PathBuf {
 /// plane's normal from its vertices, [`Normals::Geometric`]). Constant shading never uses vertex
 /// normals: both are the plane's; the other methods must see the difference.
 pub fn assert_key_n_recomputes_the_normals<M: Method>() {
-    let Some(mut run) =
-        testing::run_with_model::<ShadingDemo<M>>(Some(SIZE), Some(wrong_normal_quad_model()), "")
-    else {
+    let Some(mut run) = run_on::<ShadingDemo<M>>(wrong_normal_quad_model(), "") else {
         return;
     };
     quad_scene(run.run.exercise_mut());

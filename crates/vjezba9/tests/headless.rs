@@ -120,17 +120,13 @@ fn side_by_side_halves_equal_separate_renders_without_and_with_the_maps() {
     run.script("key v");
     assert!(run.exercise().side_by_side);
     assert_eq!(run.exercise().maps, Maps::ALL);
+    // The golden comparison, not exact equality: the right half's viewport starts at x = 420,
+    // and a rasteriser may round a silhouette pixel there otherwise than at x = 0.
     for (name, x0, reference) in [("left", 0, &unmapped), ("right", 420, &mapped)] {
         let half = image::imageops::crop_imm(&run.image, x0, 0, 420, 280).to_image();
-        let wrong = half
-            .pixels()
-            .zip(reference.pixels())
-            .filter(|(a, b)| !testing::near(a.0, b.0, 2))
-            .count();
-        assert_eq!(
-            wrong, 0,
-            "{name} half: {wrong} pixels differ from its own render"
-        );
+        if let Err(e) = testing::compare(reference, &half, testing::Tolerance::default()) {
+            panic!("{name} half differs from its own render: {e}");
+        }
     }
     assert!(
         differing(&unmapped, &mapped) > 1000,
@@ -161,13 +157,11 @@ fn arrows_turn_the_head_about_y_at_turn_speed() {
         q.angle_between(Quat::from_rotation_y(angle)) < 1e-4,
         "Right: {q} instead of {angle} rad about +y"
     );
-    let wrong = run
-        .image
-        .pixels()
-        .zip(turned_by_hand.pixels())
-        .filter(|(a, b)| !testing::near(a.0, b.0, 1))
-        .count();
-    assert_eq!(wrong, 0, "the picture is not that of the turned head");
+    // 30 small turns and one turn by the whole angle agree to 1e-4 rad, not to the bit: the
+    // pictures are compared as goldens are.
+    if let Err(e) = testing::compare(&turned_by_hand, &run.image, testing::Tolerance::default()) {
+        panic!("the picture is not that of the turned head: {e}");
+    }
     assert!(
         differing(&unturned, &run.image) > 1000,
         "turning the head must change the picture"
