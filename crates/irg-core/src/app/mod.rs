@@ -157,6 +157,8 @@ pub struct RunOptions {
 /// Entry point of every exercise binary: parses the command line, runs windowed or headless, and
 /// turns failures into a message and an exit code (0 ok, 1 runtime error, 2 usage error).
 pub fn run<E: Exercise>() -> ExitCode {
+    // Lab 3's u_time counts from here: the program's start, start-up included.
+    let started = std::time::Instant::now();
     init_logging();
     use clap::{CommandFactory, FromArgMatches};
     let command = Args::command()
@@ -187,7 +189,7 @@ pub fn run<E: Exercise>() -> ExitCode {
     let result = if args.headless {
         headless::run_to_end::<E>(options)
     } else {
-        windowed::run::<E>(options)
+        windowed::run::<E>(options, started)
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -74,8 +74,9 @@ struct App<E: Exercise> {
     reload_at: Option<Instant>,
 }
 
-/// Opens the window and runs the exercise until it is closed (or `--frames` are drawn).
-pub(crate) fn run<E: Exercise>(options: RunOptions) -> anyhow::Result<()> {
+/// Opens the window and runs the exercise until it is closed (or `--frames` are drawn);
+/// `started` is when the program started, what [`Ctx::time`] counts from.
+pub(crate) fn run<E: Exercise>(options: RunOptions, started: Instant) -> anyhow::Result<()> {
     let event_loop = EventLoop::<UserEvent>::with_user_event()
         .build()
         .map_err(|e| StartError::NoOpenGl {
@@ -92,7 +93,7 @@ pub(crate) fn run<E: Exercise>(options: RunOptions) -> anyhow::Result<()> {
         result: Ok(()),
         wait_frames: 0,
         fps: FpsCounter::new(),
-        started: Instant::now(),
+        started,
         last_frame: Instant::now(),
         next_frame: Instant::now(),
         minimized: false,
