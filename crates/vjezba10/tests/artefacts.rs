@@ -162,19 +162,9 @@ fn ray_distance(origin: Vec3, d: Vec3, [a, b, c]: [Vec3; 3]) -> Option<f32> {
     (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some(t)
 }
 
-fn hits(origin: Vec3, d: Vec3, [a, b, c]: [Vec3; 3]) -> bool {
-    let (e1, e2) = (b - a, c - a);
-    let p = d.cross(e2);
-    let det = e1.dot(p);
-    if det.abs() < 1e-12 {
-        return false;
-    }
-    let s = origin - a;
-    let u = s.dot(p) / det;
-    let q = s.cross(e1);
-    let v = d.dot(q) / det;
-    let t = e2.dot(q) / det;
-    u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 1e-4 && t < 1.0 - 1e-4
+/// Whether the open segment from `origin` to `origin + d` passes through the triangle.
+fn hits(origin: Vec3, d: Vec3, triangle: [Vec3; 3]) -> bool {
+    ray_distance(origin, d, triangle).is_some_and(|t| t > 1e-4 && t < 1.0 - 1e-4)
 }
 
 /// Floor pixels inside the light's cone with a readable lit fraction: (x, y, world point, lit).

@@ -427,6 +427,20 @@ fn gpu_kept_faces(run: &TestRun<Vjezba6>, body: usize) -> Vec<bool> {
     }
 }
 
+/// Body `body`'s vertices in world space, its indices, and where it stands.
+fn body_in_world(run: &TestRun<Vjezba6>, body: usize) -> (Vec<Vec3>, Vec<u32>, Vec3) {
+    let scene = &run.exercise().scene;
+    let m = scene.model_matrix(body);
+    let world = scene
+        .mesh()
+        .positions()
+        .iter()
+        .map(|p| m.transform_point3(*p))
+        .collect();
+    let centre = scene.renderer.objects[body].transform.position;
+    (world, scene.mesh().indices().to_vec(), centre)
+}
+
 /// Compared with `geometry::front_faces` for eyes all around each body and for eyes within 1e-3
 /// of the plane of each of its faces (nearly edge-on), where an image of the outlines could not
 /// tell a kept face from a culled one.
@@ -437,16 +451,7 @@ fn gpu_front_face_sets_equal_the_cpus_including_nearly_edge_on_faces() {
     };
     let mut edge_on_checked = 0;
     for body in 0..2 {
-        let scene = &run.exercise().scene;
-        let m = scene.model_matrix(body);
-        let centre = scene.renderer.objects[body].transform.position;
-        let world: Vec<Vec3> = scene
-            .mesh()
-            .positions()
-            .iter()
-            .map(|p| m.transform_point3(*p))
-            .collect();
-        let indices: Vec<u32> = scene.mesh().indices().to_vec();
+        let (world, indices, centre) = body_in_world(&run, body);
         let mut eyes = eyes(centre);
         // For every face, an eye 1e-3 in front of its plane and one 1e-3 behind, 4 units away.
         for t in indices.chunks_exact(3) {
@@ -525,16 +530,7 @@ fn culling_is_right_for_faces_crossing_the_eye_plane_or_behind_the_eye() {
     };
     let mut crossing = 0;
     for body in 0..2 {
-        let scene = &run.exercise().scene;
-        let m = scene.model_matrix(body);
-        let centre = scene.renderer.objects[body].transform.position;
-        let world: Vec<Vec3> = scene
-            .mesh()
-            .positions()
-            .iter()
-            .map(|p| m.transform_point3(*p))
-            .collect();
-        let indices: Vec<u32> = scene.mesh().indices().to_vec();
+        let (world, indices, centre) = body_in_world(&run, body);
         // The body is the cube scaled by 0.7: eyes inside it and just outside its faces, looking
         // past the centre so that faces lie on both sides of the eye.
         let eyes = [
