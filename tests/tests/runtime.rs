@@ -1,7 +1,5 @@
 //! The runtime as every exercise sees it: screenshots, shader errors and reloads, GL errors.
 
-use std::path::PathBuf;
-
 use irg_core::app::{Ctx, Exercise, HeadlessRun, Input, Key, Step};
 use irg_core::assets::Assets;
 use irg_core::gl::{Shader, ShaderError};
@@ -50,10 +48,13 @@ impl Exercise for Corner {
     }
 }
 
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("irg-runtime-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(dir.join("shaders/t")).unwrap();
+/// A fresh temporary asset root holding `shaders/t/`, removed when dropped (also on panic).
+fn temp_root(name: &str) -> tempfile::TempDir {
+    let dir = tempfile::Builder::new()
+        .prefix(&format!("irg-runtime-{name}-"))
+        .tempdir()
+        .unwrap();
+    std::fs::create_dir_all(dir.path().join("shaders/t")).unwrap();
     dir
 }
 
@@ -69,8 +70,9 @@ fn screenshots_are_right_side_up() {
         "bottom-right must be black"
     );
     // The PNG a script writes is the same picture.
-    let png = std::env::temp_dir().join(format!("irg-corner-{}.png", std::process::id()));
-    run.run.apply(&Step::Screenshot(png.clone())).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("corner.png");
+    run.apply(&Step::Screenshot(png.clone())).unwrap();
     let file = image::open(&png).unwrap().to_rgba8();
     assert_eq!(file.get_pixel(2, 2).0, [255, 0, 0, 255]);
     assert_eq!(file.get_pixel(60, 44).0, [0, 0, 0, 255]);
@@ -88,12 +90,12 @@ fn scripts_reach_the_exercise_and_resize_the_target() {
         vec![Key::Char('a'), Key::F(1), Key::Char('w')]
     );
     assert_eq!(run.exercise().resized, Some((100, 20)));
-    assert!(run.run.ctx().is_key_down(Key::Char('w')));
+    assert!(run.ctx().is_key_down(Key::Char('w')));
     assert_eq!(run.image.dimensions(), (100, 20));
     assert_eq!(run.pixel(1, 1), [255, 0, 0, 255]);
     assert_eq!(run.pixel(99, 19), [0, 0, 0, 255]);
     // 2 frames from the script and 1 from the helper, each 1/60 s.
-    assert!((run.run.ctx().time() - 3.0 / 60.0).abs() < 1e-6);
+    assert!((run.ctx().time() - 3.0 / 60.0).abs() < 1e-6);
 }
 
 const VERT: &str = "#version 330 core\nlayout(location = 0) in vec3 p;\nvoid main() { gl_Position = vec4(p, 1.0); }\n";
@@ -106,12 +108,13 @@ fn shader_errors_name_the_file_and_the_line_and_reload_keeps_the_last_good_progr
     let Some(run) = testing::run::<Corner>(None, "") else {
         return;
     };
-    let gl = run.run.ctx().gl_rc().clone();
-    let root = temp_dir("shader");
+    let gl = run.ctx().gl_rc().clone();
+    let root_dir = temp_root("shader");
+    let root = root_dir.path();
     std::fs::write(root.join("shaders/t/a.vert"), VERT).unwrap();
     std::fs::write(root.join("shaders/t/bad.frag"), FRAG_BROKEN).unwrap();
     std::fs::write(root.join("shaders/t/a.frag"), FRAG_OK).unwrap();
-    let assets = Assets::with_root(&root);
+    let assets = Assets::with_root(root);
 
     let err = Shader::from_files(&gl, &assets, &["t/a.vert", "t/bad.frag"]).unwrap_err();
     let text = err.to_string();
@@ -148,10 +151,11 @@ fn missing_shader_lists_the_paths_tried() {
     let Some(run) = testing::run::<Corner>(None, "") else {
         return;
     };
-    let root = temp_dir("missing");
+    let root_dir = temp_root("missing");
+    let root = root_dir.path();
     let err = Shader::from_files(
-        run.run.ctx().gl_rc(),
-        &Assets::with_root(&root),
+        run.ctx().gl_rc(),
+        &Assets::with_root(root),
         &["t/none.vert"],
     )
     .unwrap_err();
@@ -170,7 +174,7 @@ fn linked_stages_must_agree() {
     let vert = "#version 330 core\nout vec3 shared_value;\nvoid main() { shared_value = vec3(1.0); gl_Position = vec4(0.0); }\n";
     let frag_needs_input = "#version 330 core\nin vec4 shared_value;\nout vec4 c;\nvoid main() { c = shared_value; }\n";
     let err = Shader::from_sources(
-        run.run.ctx().gl_rc(),
+        run.ctx().gl_rc(),
         &[
             (irg_core::gl::ShaderStage::Vertex, "v", vert),
             (irg_core::gl::ShaderStage::Fragment, "f", frag_needs_input),
@@ -201,6 +205,7 @@ fn a_failing_exercise_is_an_error_not_a_panic() {
         Err(e @ irg_core::app::StartError::NoOpenGl { .. }) => {
             assert!(std::env::var_os("CI").is_none(), "{e}");
         }
+        Err(e) => panic!("the wrong error: {e}"),
         Ok(_) => panic!("must fail"),
     }
 }
@@ -212,7 +217,7 @@ fn gl_errors_are_counted() {
     };
     assert_eq!(run.gl_errors(), 0);
     // SAFETY: a deliberately invalid enum; GL reports it and changes nothing.
-    unsafe { run.run.ctx().gl().enable(0xFFFF) };
+    unsafe { run.ctx().gl().enable(0xFFFF) };
     let mut run = run;
     run.script("frames 1");
     assert!(run.gl_errors() > 0, "an invalid enum must be counted");

@@ -1,4 +1,4 @@
-//! Mesh preparation against the assimp import it follows (DESIGN.md §8, issue 5): a generated OBJ
+//! Mesh preparation against the assimp import it follows: a generated OBJ
 //! of about a million triangles is (a) imported by assimp (`load_model`), then (b) prepared by our
 //! code as `Mesh::new` does before the upload: meshes merged, vertex normals by formula 8.1, lab 4's
 //! normalisation applied to the positions, attributes interleaved. Both are timed in the same run
@@ -81,16 +81,19 @@ fn best_of(runs: usize, mut f: impl FnMut()) -> Duration {
 }
 
 struct Fixture {
-    dir: PathBuf,
+    // Removes the folder and the grid when the fixture is dropped.
+    _dir: tempfile::TempDir,
     path: PathBuf,
     model: ModelData,
 }
 
 impl Fixture {
     fn new(quads: usize) -> Fixture {
-        let dir = std::env::temp_dir().join(format!("irg-mesh-prep-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
-        let path = dir.join("grid.obj");
+        let dir = tempfile::Builder::new()
+            .prefix("irg-mesh-prep-")
+            .tempdir()
+            .unwrap_or_else(|e| panic!("cannot create a temporary folder: {e}"));
+        let path = dir.path().join("grid.obj");
         let t = Instant::now();
         write_grid(&path, quads).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let bytes = std::fs::metadata(&path).map_or(0, |m| m.len());
@@ -101,17 +104,15 @@ impl Fixture {
             t.elapsed()
         );
         let model = load_model(&path).unwrap_or_else(|e| panic!("{e}"));
-        Fixture { dir, path, model }
+        Fixture {
+            _dir: dir,
+            path,
+            model,
+        }
     }
 
     fn triangles(&self) -> usize {
         self.model.meshes.iter().map(MeshData::triangle_count).sum()
-    }
-}
-
-impl Drop for Fixture {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.dir);
     }
 }
 

@@ -1,4 +1,4 @@
-//! Raster benchmarks against the memory-bandwidth limit measured in the same run (DESIGN.md §8):
+//! Raster benchmarks against the memory-bandwidth limit measured in the same run:
 //! (a) a convex polygon fill covering most of a 1920x1080 raster against `slice::fill` of a buffer
 //! of the same size; (b) Bresenham lines against the same number of plain stores to the same
 //! fragments. Besides criterion's groups it prints the ratios from a short timing loop.

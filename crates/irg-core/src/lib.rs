@@ -1,12 +1,13 @@
 //! irg-core: everything the irglab-rs exercises share.
 //!
-//! Dependencies point one way (see ARCHITECTURE.md): [`raster`], [`math`] and [`geometry`] are pure
-//! CPU code; [`gl`] wraps glow; [`scene`] builds on both; [`app`] is the runtime that drives an
-//! [`Exercise`] in a window or headless. Exercises see this crate and glam, never winit or glutin.
+//! Dependencies point one way (see ARCHITECTURE.md): [`input`], [`raster`], [`math`],
+//! [`geometry`] and [`assets`] are pure CPU code; [`gl`] wraps glow; [`scene`] builds on both;
+//! [`app`] is the runtime that drives an [`Exercise`] in a window or headless. Exercises see this crate and glam, never winit or glutin.
 pub mod app;
 pub mod assets;
 pub mod geometry;
 pub mod gl;
+pub mod input;
 pub mod math;
 pub mod raster;
 pub mod scene;

@@ -20,8 +20,7 @@ thread_local! {
 /// A finished (or paused) headless run, holding the GL lock until dropped.
 pub struct TestRun<E: Exercise> {
     // Declared first so the run (and its GL context) is gone before the lock is released.
-    /// The run: step it further, inspect the exercise, read pixels.
-    pub run: HeadlessRun<E>,
+    run: HeadlessRun<E>,
     /// The last frame, right side up.
     pub image: RgbaImage,
     _lock: MutexGuard<'static, ()>,
@@ -39,24 +38,68 @@ impl<E: Exercise> TestRun<E> {
         self.run.exercise()
     }
 
+    /// The exercise's state, mutably (to set up a scene before the next frame).
+    pub fn exercise_mut(&mut self) -> &mut E {
+        self.run.exercise_mut()
+    }
+
+    /// The runtime context of the run (its GL context, input state, clock).
+    pub fn ctx(&self) -> &crate::Ctx {
+        self.run.ctx()
+    }
+
     /// Colour at image pixel (x, y), origin top-left.
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
         self.image.get_pixel(x, y).0
     }
 
-    /// Applies more of a script, then renders one frame and refreshes [`TestRun::image`].
-    pub fn script(&mut self, script: &str) {
-        let steps = parse_script(script).unwrap_or_else(|e| panic!("bad test script: {e}"));
-        for s in &steps {
-            self.run.apply(s).unwrap_or_else(|e| panic!("{e:#}"));
-        }
+    /// Applies one script step without rendering or refreshing [`TestRun::image`].
+    pub fn apply(&mut self, step: &Step) -> anyhow::Result<()> {
+        self.run.apply(step)
+    }
+
+    /// Renders one frame and refreshes [`TestRun::image`] with it.
+    pub fn frame(&mut self) {
         self.run.frame();
         self.image = self.run.screenshot();
     }
 
+    /// Reads the last frame back now, right side up, leaving [`TestRun::image`] as it is.
+    pub fn screenshot(&self) -> RgbaImage {
+        self.run.screenshot()
+    }
+
+    /// Applies more of a script, then renders one frame and refreshes [`TestRun::image`].
+    pub fn script(&mut self, script: &str) {
+        let steps = parse_script(script).unwrap_or_else(|e| panic!("bad test script: {e}"));
+        self.run.play(&steps).unwrap_or_else(|e| panic!("{e:#}"));
+        self.frame();
+    }
+
     /// GL errors during the run so far.
     pub fn gl_errors(&self) -> u32 {
-        self.run.ctx().gl_errors()
+        self.ctx().gl_errors()
+    }
+
+    /// The exercise and the runtime context together, to call an exercise's method that takes
+    /// `&mut Ctx` (as `input` would) without going through a key.
+    pub fn exercise_and_ctx(&mut self) -> (&mut E, &mut crate::Ctx) {
+        self.run.exercise_and_ctx()
+    }
+
+    /// The runtime context, mutably (to reload shaders as a window's watcher would).
+    pub fn ctx_mut(&mut self) -> &mut crate::Ctx {
+        self.run.ctx_mut()
+    }
+
+    /// What the exercise printed with `Ctx::say` so far, oldest line first.
+    pub fn console(&self) -> &[String] {
+        self.ctx().console()
+    }
+
+    /// Whether some line the exercise printed contains `text`.
+    pub fn said(&self, text: &str) -> bool {
+        self.console().iter().any(|line| line.contains(text))
     }
 }
 
@@ -103,11 +146,11 @@ pub fn run_with_model<E: Exercise>(
         image: RgbaImage::new(1, 1),
         _lock: lock,
     };
-    for s in &steps {
-        test_run.run.apply(s).unwrap_or_else(|e| panic!("{e:#}"));
-    }
-    test_run.run.frame();
-    test_run.image = test_run.run.screenshot();
+    test_run
+        .run
+        .play(&steps)
+        .unwrap_or_else(|e| panic!("{e:#}"));
+    test_run.frame();
     Some(test_run)
 }
 
@@ -406,13 +449,11 @@ pub fn mean_frame_time<E: Exercise>(
     let mut run = run::<E>(Some(size), script)?;
     // Warm-up: shader compilation and first uploads are not frame cost.
     for _ in 0..3 {
-        run.run.frame();
-        let _ = run.run.screenshot();
+        run.frame();
     }
     let start = std::time::Instant::now();
     for _ in 0..frames.max(1) {
-        run.run.frame();
-        let _ = run.run.screenshot();
+        run.frame();
     }
     Some(start.elapsed() / frames.max(1))
 }

@@ -40,10 +40,13 @@ fn resource(name: &str) -> PathBuf {
 }
 
 /// Writes an OBJ of the box `[min, max]` (8 vertices, 12 triangles counter-clockwise from
-/// outside, the layout of the manual's `kocka.obj`) into a fresh temporary folder.
-fn write_box(name: &str, min: Vec3, max: Vec3) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("irg-scene-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+/// outside, the layout of the manual's `kocka.obj`) into a fresh temporary folder; the folder goes
+/// when the returned guard is dropped.
+fn write_box(name: &str, min: Vec3, max: Vec3) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::Builder::new()
+        .prefix(&format!("irg-scene-{name}-"))
+        .tempdir()
+        .unwrap();
     let mut obj = String::new();
     for (x, y, z) in [
         (0, 0, 0),
@@ -69,15 +72,15 @@ fn write_box(name: &str, min: Vec3, max: Vec3) -> PathBuf {
     ] {
         obj += &format!("f {f}\n");
     }
-    let path = dir.join(format!("{name}.obj"));
+    let path = dir.path().join(format!("{name}.obj"));
     std::fs::write(&path, obj).unwrap();
-    path
+    (dir, path)
 }
 
 #[test]
 fn kocka_has_eight_vertices_and_twelve_outward_triangles() {
     let Some(run) = start() else { return };
-    let (mesh, _material) = Mesh::load(run.run.ctx().gl_rc(), &resource("kocka.obj")).unwrap();
+    let (mesh, _material) = Mesh::load(run.ctx().gl_rc(), &resource("kocka.obj")).unwrap();
     assert_eq!(mesh.positions().len(), 8);
     assert_eq!(mesh.triangle_count(), 12);
     let mut distinct = mesh.positions().to_vec();
@@ -107,8 +110,8 @@ fn kocka_has_eight_vertices_and_twelve_outward_triangles() {
 fn normalising_a_known_box_gives_the_expected_matrix_and_bounds() {
     let Some(run) = start() else { return };
     // Box [2, 6] x [0, 2] x [-1, 0]: centre (4, 1, -0.5), M = 4, so scale 2/M = 0.5.
-    let path = write_box("known", Vec3::new(2.0, 0.0, -1.0), Vec3::new(6.0, 2.0, 0.0));
-    let (mut mesh, _) = Mesh::load(run.run.ctx().gl_rc(), &path).unwrap();
+    let (dir, path) = write_box("known", Vec3::new(2.0, 0.0, -1.0), Vec3::new(6.0, 2.0, 0.0));
+    let (mut mesh, _) = Mesh::load(run.ctx().gl_rc(), &path).unwrap();
     let before = mesh.uploads();
     let m = mesh.normalize().unwrap();
     let expected =
@@ -128,14 +131,14 @@ fn normalising_a_known_box_gives_the_expected_matrix_and_bounds() {
     // Normalising again changes nothing: the box already is centred with M = 2.
     assert!(mesh.normalize().unwrap().abs_diff_eq(Mat4::IDENTITY, 1e-6));
     drop(mesh);
-    let _ = std::fs::remove_dir_all(path.parent().unwrap());
+    drop(dir);
     assert_eq!(run.gl_errors(), 0);
 }
 
 #[test]
 fn apply_transform_rewrites_the_data_and_uploads_once() {
     let Some(mut run) = start() else { return };
-    let (mut mesh, _) = Mesh::load(run.run.ctx().gl_rc(), &resource("kocka.obj")).unwrap();
+    let (mut mesh, _) = Mesh::load(run.ctx().gl_rc(), &resource("kocka.obj")).unwrap();
     let (positions, normals) = (mesh.positions().to_vec(), mesh.normals().to_vec());
     assert_eq!(mesh.uploads(), 1, "one upload when the mesh is made");
     let turn = Quat::from_rotation_y(std::f32::consts::FRAC_PI_2);
@@ -164,7 +167,7 @@ fn apply_transform_rewrites_the_data_and_uploads_once() {
 #[test]
 fn renderer_groups_objects_sharing_mesh_and_shader() {
     let Some(run) = start() else { return };
-    let gl = run.run.ctx().gl_rc();
+    let gl = run.ctx().gl_rc();
     let shader = run.exercise().shader.clone();
     let mut renderer = Renderer::new();
     let cube = renderer.add_mesh(Mesh::load(gl, &resource("kocka.obj")).unwrap().0);

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use image::{ImageBuffer, Luma, LumaA, Rgb, Rgba};
 use irg_core::app::{Ctx, Exercise};
-use irg_core::gl::{Shader, ShaderStage, Texture};
+use irg_core::gl::{GlError, GlObject, Shader, ShaderStage, Texture};
 use irg_core::glow::{self, HasContext};
 use irg_core::testing;
 
@@ -54,7 +54,9 @@ impl Exercise for TexturedQuad {
         let gl = ctx.gl();
         // SAFETY: objects of the current context; the strip needs a VAO but no buffers.
         unsafe {
-            let vao = gl.create_vertex_array().map_err(anyhow::Error::msg)?;
+            let vao = gl
+                .create_vertex_array()
+                .map_err(GlError::creating(GlObject::VertexArray))?;
             texture.bind(0);
             // Exact texels: the test checks values, not filtering.
             gl.tex_parameter_i32(
@@ -90,25 +92,20 @@ impl Exercise for TexturedQuad {
     }
 }
 
-/// A folder of its own for one test, removed afterwards.
-struct TempDir(PathBuf);
+/// A folder of its own for one test, removed when dropped (also when the test panics).
+struct TempDir(tempfile::TempDir);
 
 impl TempDir {
     fn new(name: &str) -> Self {
-        let dir = std::env::temp_dir().join(format!("irg-texture-{}-{name}", std::process::id()));
-        std::fs::create_dir_all(&dir)
-            .unwrap_or_else(|e| panic!("cannot create {}: {e}", dir.display()));
+        let dir = tempfile::Builder::new()
+            .prefix(&format!("irg-texture-{name}-"))
+            .tempdir()
+            .unwrap_or_else(|e| panic!("cannot create a temporary folder: {e}"));
         TempDir(dir)
     }
 
     fn file(&self, name: &str) -> PathBuf {
-        self.0.join(name)
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
+        self.0.path().join(name)
     }
 }
 
@@ -292,7 +289,7 @@ fn defaults_are_mipmapped_repeating_and_linear() {
     let Some(run) = testing::run_with_model::<TexturedQuad>(Some((4, 4)), Some(path), "") else {
         return;
     };
-    let gl = run.run.ctx().gl_rc();
+    let gl = run.ctx().gl_rc();
     // A 2x2 checker of black and white: its 1x1 mip level is the mean grey.
     let checker: Vec<u8> = [0u8, 255, 255, 0]
         .iter()

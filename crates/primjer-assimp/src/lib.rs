@@ -203,8 +203,8 @@ mod tests {
 
     #[test]
     fn texture_state_tells_missing_broken_and_good_apart() {
-        let dir = std::env::temp_dir().join(format!("primjer-assimp-state-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+        let tmp = tempfile::tempdir().unwrap_or_else(|e| panic!("{e}"));
+        let dir = tmp.path();
         let (good, broken) = (dir.join("good.png"), dir.join("broken.png"));
         image::RgbImage::new(3, 2)
             .save(&good)
@@ -213,6 +213,5 @@ mod tests {
         assert_eq!(texture_state(&good), "exists, loads: 3x2 Rgb8");
         assert!(texture_state(&broken).starts_with("exists, does not load"));
         assert_eq!(texture_state(&dir.join("none.png")), "missing");
-        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -92,7 +92,9 @@ fn glava_is_the_default_and_finds_its_five_textures() {
 
 #[test]
 fn a_missing_model_is_an_error_naming_the_file() {
-    let missing = std::env::temp_dir().join("primjer-assimp-no-such-model.obj");
+    // A fresh empty folder: the name surely does not exist there.
+    let dir = tempfile::tempdir().unwrap_or_else(|e| panic!("{e}"));
+    let missing = dir.path().join("no-such-model.obj");
     let args = Args {
         model: Some(missing.clone()),
     };
@@ -108,8 +110,8 @@ fn a_missing_model_is_an_error_naming_the_file() {
 
 #[test]
 fn the_binary_exits_with_1_and_says_why() {
-    let dir = std::env::temp_dir().join(format!("primjer-assimp-bin-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
+    let tmp = tempfile::tempdir().unwrap_or_else(|e| panic!("{e}"));
+    let dir = tmp.path();
     let malformed = dir.join("malformed.obj");
     std::fs::write(&malformed, "v 0 0 0\nv 1 0 0\nl 1 2\n").unwrap_or_else(|e| panic!("{e}"));
     for path in [dir.join("missing.obj"), malformed] {
@@ -128,5 +130,4 @@ fn the_binary_exits_with_1_and_says_why() {
         .unwrap_or_else(|e| panic!("cannot start primjer-assimp: {e}"));
     assert!(ok.status.success());
     assert!(String::from_utf8_lossy(&ok.stdout).contains("  triangles: 12\n"));
-    let _ = std::fs::remove_dir_all(&dir);
 }

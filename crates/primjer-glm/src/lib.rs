@@ -32,6 +32,17 @@ pub enum Error {
         /// What the solver said.
         source: MathError,
     },
+    /// The file given with `--input-file` cannot be read as text.
+    #[error("cannot read {}: {source}", path.display())]
+    ReadFile {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        source: std::io::Error,
+    },
+    /// Standard input is not readable UTF-8 text.
+    #[error("cannot read stdin as UTF-8 text: {0}")]
+    ReadStdin(std::io::Error),
 }
 
 /// Command line of the binary.
@@ -57,8 +68,8 @@ pub fn cli_main() -> ExitCode {
     let args = Args::parse();
     let text = match read_input(&args) {
         Ok(t) => t,
-        Err(message) => {
-            eprintln!("error: {message}");
+        Err(e) => {
+            eprintln!("error: {e}");
             return ExitCode::from(1);
         }
     };
@@ -76,10 +87,12 @@ pub fn cli_main() -> ExitCode {
 
 /// The input text: the file if given, else stdin unless it is a terminal (then nothing: a student
 /// who just runs the program gets the manual's tasks instead of a silent wait).
-fn read_input(args: &Args) -> Result<String, String> {
+fn read_input(args: &Args) -> Result<String, Error> {
     if let Some(path) = &args.input_file {
-        return std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()));
+        return std::fs::read_to_string(path).map_err(|source| Error::ReadFile {
+            path: path.clone(),
+            source,
+        });
     }
     let stdin = std::io::stdin();
     if stdin.is_terminal() {
@@ -89,7 +102,7 @@ fn read_input(args: &Args) -> Result<String, String> {
     stdin
         .lock()
         .read_to_string(&mut text)
-        .map_err(|e| format!("cannot read stdin as UTF-8 text: {e}"))?;
+        .map_err(Error::ReadStdin)?;
     Ok(text)
 }
 

@@ -37,15 +37,18 @@ fn empty_stdin_solves_the_manual_tasks() {
 
 #[test]
 fn input_file_with_unicode_minus_is_read() {
-    let path = std::env::temp_dir().join(format!("primjer-glm-input-{}.txt", std::process::id()));
+    let file = tempfile::Builder::new()
+        .suffix(".txt")
+        .tempfile()
+        .expect("a temp file can be made");
+    let path = file.path();
     // The template's input.txt wrote negative numbers with U+2212.
-    std::fs::write(&path, "2 0 0 \u{2212}4\n0 4 0 2\n0 0 \u{2212}1 3\n")
+    std::fs::write(path, "2 0 0 \u{2212}4\n0 4 0 2\n0 0 \u{2212}1 3\n")
         .expect("temp file is writable");
     let out = run_with_stdin(
         &["--input-file", path.to_str().expect("UTF-8 temp path")],
         "ignored 1 2",
     );
-    let _ = std::fs::remove_file(&path);
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert!(
         text(&out.stdout).contains("x = -2, y = 0.5, z = -3"),

@@ -4,7 +4,7 @@
 
 use anyhow::Context as _;
 use irg_core::app::{Control, Ctx, Exercise, Input, Key};
-use irg_core::gl::{as_bytes, Shader, Viewport};
+use irg_core::gl::{as_bytes, GlError, GlObject, Shader, Viewport};
 use irg_core::glam::{Mat4, Vec3};
 use irg_core::glow::{self, HasContext};
 
@@ -109,7 +109,9 @@ unsafe fn static_buffer(
     target: u32,
     bytes: &[u8],
 ) -> anyhow::Result<glow::Buffer> {
-    let buffer = gl.create_buffer().map_err(anyhow::Error::msg)?;
+    let buffer = gl
+        .create_buffer()
+        .map_err(GlError::creating(GlObject::Buffer))?;
     gl.bind_buffer(target, Some(buffer));
     gl.buffer_data_u8_slice(target, bytes, glow::STATIC_DRAW);
     Ok(buffer)
@@ -150,14 +152,18 @@ impl Exercise for PrimjerOpenGl {
         // SAFETY: every object is created on the current context and configured before use.
         unsafe {
             // Panel 1: positions only.
-            let vao_triangle = gl.create_vertex_array().map_err(anyhow::Error::msg)?;
+            let vao_triangle = gl
+                .create_vertex_array()
+                .map_err(GlError::creating(GlObject::VertexArray))?;
             gl.bind_vertex_array(Some(vao_triangle));
             let triangle: [f32; 9] = [-1.0, -1.0, 0.0, 1.0, -1.0, 0.0, 0.0, 1.0, 0.0];
             static_buffer(gl, glow::ARRAY_BUFFER, as_bytes(&triangle))?;
             float_attribute(gl, 0, 3, 3, 0);
 
             // Panel 2: one interleaved buffer, x y z r g b per vertex.
-            let vao_interleaved = gl.create_vertex_array().map_err(anyhow::Error::msg)?;
+            let vao_interleaved = gl
+                .create_vertex_array()
+                .map_err(GlError::creating(GlObject::VertexArray))?;
             gl.bind_vertex_array(Some(vao_interleaved));
             #[rustfmt::skip]
             let interleaved: [f32; 18] = [
@@ -171,7 +177,9 @@ impl Exercise for PrimjerOpenGl {
 
             // Panel 3: separate position and colour buffers plus an index buffer. The EBO binding
             // is part of the VAO's state, so it is bound while the VAO is.
-            let vao_indexed = gl.create_vertex_array().map_err(anyhow::Error::msg)?;
+            let vao_indexed = gl
+                .create_vertex_array()
+                .map_err(GlError::creating(GlObject::VertexArray))?;
             gl.bind_vertex_array(Some(vao_indexed));
             let positions = static_buffer(gl, glow::ARRAY_BUFFER, as_bytes(&POSITIONS_3))?;
             float_attribute(gl, 0, 3, 3, 0);
@@ -180,7 +188,9 @@ impl Exercise for PrimjerOpenGl {
             let indices = static_buffer(gl, glow::ELEMENT_ARRAY_BUFFER, as_bytes(&INDICES_3))?;
 
             // Panel 4b: the same vertex data plus a per-instance mat4 in locations 2..5.
-            let vao_instanced = gl.create_vertex_array().map_err(anyhow::Error::msg)?;
+            let vao_instanced = gl
+                .create_vertex_array()
+                .map_err(GlError::creating(GlObject::VertexArray))?;
             gl.bind_vertex_array(Some(vao_instanced));
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(positions));
             float_attribute(gl, 0, 3, 3, 0);
@@ -210,17 +220,17 @@ impl Exercise for PrimjerOpenGl {
         .context("creating the buffers of primjer-opengl")
     }
 
-    fn input(&mut self, _ctx: &mut Ctx, event: &Input) {
+    fn input(&mut self, ctx: &mut Ctx, event: &Input) {
         if *event == Input::KeyPress(Key::Char('t')) {
             self.tiled = !self.tiled;
-            println!(
+            ctx.say(format!(
                 "layout: {}",
                 if self.tiled {
                     "square tiling (lab 5)"
                 } else {
                     "2 x 3 grid"
                 }
-            );
+            ));
         }
     }
 
@@ -284,6 +294,17 @@ impl Exercise for PrimjerOpenGl {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn key_t_says_which_layout_is_shown() {
+        let Some(mut run) = irg_core::testing::run::<PrimjerOpenGl>(Some((900, 600)), "key t")
+        else {
+            return;
+        };
+        assert_eq!(run.console(), ["layout: square tiling (lab 5)"]);
+        run.script("key t");
+        assert_eq!(run.console().last().unwrap(), "layout: 2 x 3 grid");
+    }
 
     #[test]
     fn grid_leaves_the_bottom_right_cell_empty() {

@@ -1,3 +1,4 @@
+//! Runs `PrimjerOpenGl` in a window or headless; the lab is in lib.rs, where the tests drive it.
 fn main() -> std::process::ExitCode {
     irg_core::run::<primjer_opengl::PrimjerOpenGl>()
 }

@@ -160,25 +160,25 @@ impl Vjezba1 {
         }
     }
 
-    fn click(&mut self, p: IVec2) {
-        println!("click: fragment ({}, {})", p.x, p.y);
+    fn click(&mut self, ctx: &mut Ctx, p: IVec2) {
+        ctx.say(format!("click: fragment ({}, {})", p.x, p.y));
         match self.pending.take() {
             None => self.pending = Some(p),
             Some(start) => {
                 self.segments.push((start, p));
-                println!(
+                ctx.say(format!(
                     "segment {}: ({}, {}) - ({}, {})",
                     self.segments.len(),
                     start.x,
                     start.y,
                     p.x,
                     p.y
-                );
+                ));
             }
         }
     }
 
-    fn key(&mut self, key: Key) -> bool {
+    fn key(&mut self, ctx: &mut Ctx, key: Key) -> bool {
         let (name, value) = match key {
             Key::Char('l') => ("colour by length", toggle(&mut self.color_by_length)),
             Key::Char('i') => ("integer Bresenham", toggle(&mut self.integer)),
@@ -190,12 +190,12 @@ impl Vjezba1 {
             Key::Char('x') => {
                 self.segments.clear();
                 self.pending = None;
-                println!("all segments deleted");
+                ctx.say("all segments deleted");
                 return true;
             }
             _ => return false,
         };
-        println!("{name}: {}", on_off(value));
+        ctx.say(format!("{name}: {}", on_off(value)));
         true
     }
 }
@@ -236,11 +236,10 @@ impl Exercise for Vjezba1 {
     ];
 
     fn new(ctx: &mut Ctx) -> anyhow::Result<Self> {
-        let view = RasterView::new(ctx, DEFAULT_FRAGMENT_PX)?;
-        let (w, h) = view.raster_size(ctx);
+        let view = RasterView::new(ctx.shaders_mut(), DEFAULT_FRAGMENT_PX)?;
         Ok(Vjezba1 {
+            raster: view.new_raster(ctx.screen()),
             view,
-            raster: Grafika::new(w, h),
             segments: Vec::new(),
             pending: None,
             odsijecanje: false,
@@ -252,24 +251,17 @@ impl Exercise for Vjezba1 {
     }
 
     fn input(&mut self, ctx: &mut Ctx, event: &Input) {
-        let changed = match *event {
-            Input::MousePress {
-                button: MouseButton::Left,
-                x,
-                y,
-            } => {
-                self.click(self.view.fragment_at(ctx, x, y));
+        let changed = match (self.view.pressed(ctx.screen(), event), event) {
+            (Some((MouseButton::Left, fragment)), _) => {
+                self.click(ctx, fragment);
                 true
             }
-            Input::MousePress {
-                button: MouseButton::Right,
-                ..
-            } => {
+            (Some((MouseButton::Right, _)), _) => {
                 self.odsijecanje = !self.odsijecanje;
-                println!("odsijecanje: {}", on_off(self.odsijecanje));
+                ctx.say(format!("odsijecanje: {}", on_off(self.odsijecanje)));
                 true
             }
-            Input::KeyPress(key) => self.key(key),
+            (_, Input::KeyPress(key)) => self.key(ctx, *key),
             _ => false,
         };
         if changed {
@@ -278,9 +270,9 @@ impl Exercise for Vjezba1 {
     }
 
     fn render(&mut self, ctx: &mut Ctx) {
-        if self.view.prepare(ctx, &mut self.raster) {
+        if self.view.prepare(ctx.screen(), &mut self.raster) {
             self.redraw();
         }
-        self.view.draw(ctx, &self.raster);
+        self.view.draw(ctx.screen(), &self.raster);
     }
 }

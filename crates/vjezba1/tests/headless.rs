@@ -399,6 +399,30 @@ fn antialiasing_blends_each_column_by_the_distance_to_the_ideal_line() {
     assert_eq!(run.gl_errors(), 0);
 }
 
+/// The console tells the user which fragment each click hit, the segment it closed, and the new
+/// state of every switch.
+#[test]
+fn clicks_and_switches_are_reported_on_the_console() {
+    let script = click_at("click", (30, 40), SIZE.1)
+        + &click_at("click", (35, 41), SIZE.1)
+        + &click_at("rclick", (1, 1), SIZE.1)
+        + "key a; key a";
+    let Some(run) = testing::run::<Vjezba1>(Some(SIZE), &script) else {
+        return;
+    };
+    assert_eq!(
+        run.console(),
+        [
+            "click: fragment (30, 40)",
+            "click: fragment (35, 41)",
+            "segment 1: (30, 40) - (35, 41)",
+            "odsijecanje: on",
+            "antialiasing (Wu): on",
+            "antialiasing (Wu): off",
+        ]
+    );
+}
+
 /// Key X: every segment and the pending start point are gone, from the state and from the
 /// picture (which is the empty raster again); with `odsijecanje` on the green border stays.
 #[test]

@@ -13,7 +13,7 @@ use std::rc::Rc;
 
 use anyhow::Context as _;
 use irg_core::app::{join_controls, Control, Ctx, Exercise, Input, Key};
-use irg_core::gl::Shader;
+use irg_core::gl::{GlError, GlObject, Shader};
 use irg_core::glam::Vec3;
 use irg_core::glow::{self, HasContext};
 use irg_core::scene::{Camera, FpsControls, ShadowMap};
@@ -317,7 +317,8 @@ impl Exercise for Vjezba10 {
         let overlay_shader =
             ctx.load_shader(&["vjezba10/overlay.vert", "vjezba10/overlay.frag"])?;
         // SAFETY: creates an empty VAO on the current context.
-        let empty_vao = unsafe { ctx.gl().create_vertex_array() }.map_err(anyhow::Error::msg)?;
+        let empty_vao = unsafe { ctx.gl().create_vertex_array() }
+            .map_err(GlError::creating(GlObject::VertexArray))?;
         let mut exercise = Vjezba10 {
             scene,
             camera: Camera::looking_at(
@@ -349,7 +350,7 @@ impl Exercise for Vjezba10 {
     }
 
     fn input(&mut self, ctx: &mut Ctx, event: &Input) {
-        if self.controls.input(ctx, event, &mut self.camera.transform) {
+        if ctx.steer(&mut self.controls, event, &mut self.camera.transform) {
             return;
         }
         let Input::KeyPress(key) = event else { return };
@@ -373,10 +374,10 @@ impl Exercise for Vjezba10 {
     }
 
     fn update(&mut self, ctx: &mut Ctx, dt: f32) {
-        let camera_moved = self.controls.update(ctx, dt, &mut self.camera.transform);
-        let axis = |plus: Key, minus: Key| {
-            ctx.is_key_down(plus) as i32 as f32 - ctx.is_key_down(minus) as i32 as f32
-        };
+        let camera_moved = self
+            .controls
+            .update(ctx.keys(), dt, &mut self.camera.transform);
+        let axis = |plus, minus| ctx.keys().axis(plus, minus);
         let delta = Vec3::new(
             axis(Key::Right, Key::Left),
             axis(Key::Plus, Key::Minus),

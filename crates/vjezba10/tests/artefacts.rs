@@ -22,7 +22,7 @@ const SIZE: (u32, u32) = (320, 180);
 
 fn start(resolution: u32) -> Option<TestRun<Vjezba10>> {
     let mut run = testing::run::<Vjezba10>(Some(SIZE), "")?;
-    run.run.exercise_mut().resolution = resolution;
+    run.exercise_mut().resolution = resolution;
     run.script("");
     Some(run)
 }
@@ -37,16 +37,16 @@ struct Renders {
 fn render(run: &mut TestRun<Vjezba10>) -> Renders {
     run.script("");
     let shadowed = run.image.clone();
-    run.run.exercise_mut().shadows = false;
+    run.exercise_mut().shadows = false;
     run.script("");
     let full = run.image.clone();
-    let ex = run.run.exercise_mut();
+    let ex = run.exercise_mut();
     let saved = ex.white;
     ex.white[0].diffuse = Vec3::ZERO;
     ex.white[0].specular = Vec3::ZERO;
     run.script("");
     let ambient = run.image.clone();
-    let ex = run.run.exercise_mut();
+    let ex = run.exercise_mut();
     ex.white = saved;
     ex.shadows = true;
     Renders {
@@ -192,7 +192,7 @@ fn floor_samples(run: &TestRun<Vjezba10>, r: &Renders) -> Vec<(u32, u32, Vec3, f
 /// in the scene, so that nothing can shadow it. PCF off: each fragment is one comparison.
 fn acne(fixes: Fixes, resolution: u32) -> Option<f64> {
     let mut run = start(resolution)?;
-    let ex = run.run.exercise_mut();
+    let ex = run.exercise_mut();
     ex.scene.bodies.retain(|b| b.name == "floor");
     ex.fixes = Fixes {
         pcf: false,
@@ -274,9 +274,9 @@ fn cpu_shadowed(
 #[test]
 fn pcf_softens_the_edges_of_the_hard_shadows_the_rays_predict() {
     let Some(mut run) = start(512) else { return };
-    run.run.exercise_mut().fixes.pcf = false;
+    run.exercise_mut().fixes.pcf = false;
     let hard = render(&mut run);
-    run.run.exercise_mut().fixes.pcf = true;
+    run.exercise_mut().fixes.pcf = true;
     let soft = render(&mut run);
     let ex = run.exercise();
     let occluders = Occluders::of(ex);
@@ -339,7 +339,7 @@ fn pcf_softens_the_edges_of_the_hard_shadows_the_rays_predict() {
 #[test]
 fn peter_panning_grows_with_the_bias_at_the_base_of_a_resting_wall() {
     let Some(mut run) = start(1024) else { return };
-    let ex = run.run.exercise_mut();
+    let ex = run.exercise_mut();
     let light = ex.white[0].view.position;
     let wall = ex
         .scene
@@ -373,7 +373,7 @@ fn peter_panning_grows_with_the_bias_at_the_base_of_a_resting_wall() {
     );
     let mut gaps = Vec::new();
     for bias in [0.0005, 0.0015, 0.005, 0.01, 0.02] {
-        run.run.exercise_mut().bias = bias;
+        run.exercise_mut().bias = bias;
         let r = render(&mut run);
         let ex = run.exercise();
         let first = steps.iter().position(|p| {
@@ -410,10 +410,10 @@ fn each_coloured_light_casts_its_own_shadows() {
     assert_eq!(run.exercise().maps().len(), 3);
     let shadowed = run.image.clone();
     let ambient = ambient_only(&mut run);
-    run.run.exercise_mut().shadows = false;
+    run.exercise_mut().shadows = false;
     run.script("");
     let unshadowed = run.image.clone();
-    run.run.exercise_mut().shadows = true;
+    run.exercise_mut().shadows = true;
     let ex = run.exercise();
     let occluders = Occluders::of(ex);
     let eye = ex.camera.transform.position;

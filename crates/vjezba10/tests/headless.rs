@@ -25,7 +25,7 @@ fn luminance(c: [u8; 4]) -> u32 {
 
 fn start(script: &str) -> Option<TestRun<Vjezba10>> {
     let mut run = testing::run::<Vjezba10>(Some(SIZE), "")?;
-    run.run.exercise_mut().resolution = TEST_RESOLUTION;
+    run.exercise_mut().resolution = TEST_RESOLUTION;
     run.script(script);
     Some(run)
 }
@@ -106,7 +106,7 @@ fn three_coloured_lights_mix_where_they_overlap() {
         return;
     };
     // A fixed setup: the floor alone, so no body hides or shadows the point.
-    run.run.exercise_mut().scene.bodies.truncate(1);
+    run.exercise_mut().scene.bodies.truncate(1);
     run.script("");
     let ex = run.exercise();
     assert!(ex.three_lights && ex.active_spots().len() == 3);
@@ -248,7 +248,7 @@ fn frame_time_with_and_without_the_shadow_pass() {
         let start = std::time::Instant::now();
         run.script(&format!("frames {frames}"));
         // SAFETY: waits for the GPU on the run's current context.
-        unsafe { run.run.ctx().gl().finish() };
+        unsafe { run.ctx().gl().finish() };
         start.elapsed().as_secs_f64() * 1000.0 / (frames + 1) as f64
     };
     let with = measure(&mut run);

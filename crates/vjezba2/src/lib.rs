@@ -52,9 +52,6 @@ pub struct Vjezba2 {
     pub shade_by_vertex: bool,
     /// Extra: colour every fragment of the raster by its distance to the nearest edge (key E).
     pub edge_distance_field: bool,
-    /// The last message printed for the user (a warning, a refused click, a test result), so
-    /// tests can check what the console was told.
-    pub last_message: Option<String>,
 }
 
 /// Which edge a new vertex `p` would fold back onto, if it does: `p` on the line of the last
@@ -85,36 +82,29 @@ impl Vjezba2 {
         &self.view
     }
 
-    /// Prints a message for the user and remembers it as [`last_message`](Self::last_message).
-    fn say(&mut self, message: String) {
-        println!("{message}");
-        self.last_message = Some(message);
-    }
-
-    fn add_vertex(&mut self, p: IVec2) {
+    fn add_vertex(&mut self, ctx: &mut Ctx, p: IVec2) {
         if self.phase == Phase::Filled {
-            self.say(
-                "the polygon is already filled: right click tests points, X starts a new polygon"
-                    .into(),
+            ctx.say(
+                "the polygon is already filled: right click tests points, X starts a new polygon",
             );
             return;
         }
         if self.vertices.contains(&p) {
-            self.say(format!(
+            ctx.say(format!(
                 "({}, {}) is already a vertex; click another fragment",
                 p.x, p.y
             ));
             return;
         }
         if let Some(edge) = folds_back(&self.vertices, p) {
-            self.say(format!(
+            ctx.say(format!(
                 "vertex ({}, {}) would fold the polygon back onto itself (it lies on the line of {edge}, going back); not added: click off that line",
                 p.x, p.y
             ));
             return;
         }
         if !self.allow_concave && !would_stay_convex(&self.vertices, p) {
-            self.say(format!(
+            ctx.say(format!(
                 "warning: vertex ({}, {}) would make the polygon concave; not added (K allows concave polygons)",
                 p.x, p.y
             ));
@@ -128,10 +118,10 @@ impl Vjezba2 {
                 message.push_str("; it is collinear with the previous two vertices");
             }
         }
-        self.say(message);
+        ctx.say(message);
         if self.print_angles {
             if let Some(angle) = interior_angle_deg(&self.vertices) {
-                self.say(format!(
+                ctx.say(format!(
                     "interior angle at vertex {}: {angle:.1} degrees",
                     n - 1
                 ));
@@ -139,7 +129,7 @@ impl Vjezba2 {
         }
     }
 
-    fn right_click(&mut self, p: IVec2) {
+    fn right_click(&mut self, ctx: &mut Ctx, p: IVec2) {
         match self.phase {
             Phase::Defining => match validate(&self.vertices) {
                 Ok(o) => {
@@ -153,12 +143,12 @@ impl Vjezba2 {
                     } else {
                         "concave"
                     };
-                    self.say(format!(
+                    ctx.say(format!(
                         "filled: {} vertices, {order}, {kind}",
                         self.vertices.len()
                     ));
                 }
-                Err(e) => self.say(format!("cannot fill: {e}")),
+                Err(e) => ctx.say(format!("cannot fill: {e}")),
             },
             Phase::Filled => match classify_point(&self.vertices, p) {
                 Ok(class) => {
@@ -168,14 +158,14 @@ impl Vjezba2 {
                         PointClass::OnEdge => "on an edge",
                         PointClass::Outside => "outside",
                     };
-                    self.say(format!("point ({}, {}) is {verdict}", p.x, p.y));
+                    ctx.say(format!("point ({}, {}) is {verdict}", p.x, p.y));
                 }
-                Err(e) => self.say(format!("cannot test the point: {e}")),
+                Err(e) => ctx.say(format!("cannot test the point: {e}")),
             },
         }
     }
 
-    fn key(&mut self, key: Key) -> bool {
+    fn key(&mut self, ctx: &mut Ctx, key: Key) -> bool {
         let (name, value) = match key {
             Key::Char('k') => ("concave polygons allowed", toggle(&mut self.allow_concave)),
             Key::Char('u') => ("interior angles printed", toggle(&mut self.print_angles)),
@@ -191,12 +181,12 @@ impl Vjezba2 {
                 self.vertices.clear();
                 self.tested.clear();
                 self.phase = Phase::Defining;
-                self.say("cleared: click the vertices of a new polygon".into());
+                ctx.say("cleared: click the vertices of a new polygon");
                 return true;
             }
             _ => return false,
         };
-        println!("{name}: {}", on_off(value));
+        ctx.say(format!("{name}: {}", on_off(value)));
         true
     }
 
@@ -281,7 +271,6 @@ impl Vjezba2 {
     }
 }
 
-/// Flips a switch and returns its new value.
 impl Exercise for Vjezba2 {
     const TITLE: &'static str = "vjezba2: polygons";
     /// The template's 97 x 97 raster of 10-pixel fragments.
@@ -297,11 +286,10 @@ impl Exercise for Vjezba2 {
     ];
 
     fn new(ctx: &mut Ctx) -> anyhow::Result<Self> {
-        let view = RasterView::new(ctx, DEFAULT_FRAGMENT_PX)?;
-        let (w, h) = view.raster_size(ctx);
+        let view = RasterView::new(ctx.shaders_mut(), DEFAULT_FRAGMENT_PX)?;
         Ok(Vjezba2 {
+            raster: view.new_raster(ctx.screen()),
             view,
-            raster: Grafika::new(w, h),
             vertices: Vec::new(),
             phase: Phase::Defining,
             tested: Vec::new(),
@@ -309,40 +297,24 @@ impl Exercise for Vjezba2 {
             print_angles: false,
             shade_by_vertex: false,
             edge_distance_field: false,
-            last_message: None,
         })
     }
 
     fn input(&mut self, ctx: &mut Ctx, event: &Input) {
-        let changed = match *event {
-            Input::MousePress {
-                button: MouseButton::Left,
-                x,
-                y,
-            } => {
-                self.add_vertex(self.view.fragment_at(ctx, x, y));
-                true
-            }
-            Input::MousePress {
-                button: MouseButton::Right,
-                x,
-                y,
-            } => {
-                self.right_click(self.view.fragment_at(ctx, x, y));
-                true
-            }
-            Input::KeyPress(key) => self.key(key),
-            _ => false,
-        };
-        if changed {
-            self.view.invalidate();
+        match (self.view.pressed(ctx.screen(), event), event) {
+            (Some((MouseButton::Left, fragment)), _) => self.add_vertex(ctx, fragment),
+            (Some((MouseButton::Right, fragment)), _) => self.right_click(ctx, fragment),
+            (_, Input::KeyPress(key)) if self.key(ctx, *key) => {}
+            _ => return,
         }
+        // Whatever was handled changed the picture.
+        self.view.invalidate();
     }
 
     fn render(&mut self, ctx: &mut Ctx) {
-        if self.view.prepare(ctx, &mut self.raster) {
+        if self.view.prepare(ctx.screen(), &mut self.raster) {
             self.redraw();
         }
-        self.view.draw(ctx, &self.raster);
+        self.view.draw(ctx.screen(), &self.raster);
     }
 }

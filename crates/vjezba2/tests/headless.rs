@@ -79,9 +79,8 @@ fn right_click_fills_then_tests_points_red_and_green() {
     };
     assert_eq!(run.exercise().phase, Phase::Filled);
     assert!(run
-        .exercise()
-        .last_message
-        .as_deref()
+        .console()
+        .last()
         .is_some_and(|m| m.contains("counter-clockwise")));
     let expected = inside_or_on(&QUAD);
     assert!(expected.len() > 2500);
@@ -117,9 +116,8 @@ fn clockwise_vertices_fill_the_same_fragments() {
         irg_core::raster::Orientation::Clockwise
     );
     assert!(run
-        .exercise()
-        .last_message
-        .as_deref()
+        .console()
+        .last()
         .is_some_and(|m| m.contains(" clockwise")));
     assert_eq!(fragments_of(&run, FILL_COLOR), inside_or_on(&QUAD));
 }
@@ -132,7 +130,7 @@ fn a_concave_vertex_is_refused_with_a_warning_unless_allowed() {
         return;
     };
     assert_eq!(run.exercise().vertices, polygon(&QUAD[..3]));
-    let message = run.exercise().last_message.clone().unwrap_or_default();
+    let message = run.console().last().cloned().unwrap_or_default();
     assert!(
         message.contains("concave") && message.contains("(45, 40)"),
         "{message}"
@@ -145,11 +143,7 @@ fn a_concave_vertex_is_refused_with_a_warning_unless_allowed() {
     assert!(run.exercise().allow_concave);
     assert_eq!(run.exercise().vertices.len(), 4);
     assert_eq!(run.exercise().phase, Phase::Filled);
-    assert!(run
-        .exercise()
-        .last_message
-        .as_deref()
-        .is_some_and(|m| m.ends_with("concave")));
+    assert!(run.console().last().is_some_and(|m| m.ends_with("concave")));
     // The convex fill on a concave polygon covers what the point test calls inside: the kernel,
     // the inner side of every edge's line (extra questions 1 and 2).
     let concave = [QUAD[0], QUAD[1], QUAD[2], dent];
@@ -167,7 +161,7 @@ fn degenerate_input_gets_a_message() {
     let Some(mut run) = testing::run::<Vjezba2>(Some(SIZE), &script) else {
         return;
     };
-    let message = |run: &TestRun<Vjezba2>| run.exercise().last_message.clone().unwrap_or_default();
+    let message = |run: &TestRun<Vjezba2>| run.console().last().cloned().unwrap_or_default();
     assert_eq!(run.exercise().phase, Phase::Defining);
     assert!(message(&run).contains("at least 3"), "{}", message(&run));
 
@@ -199,7 +193,7 @@ fn a_folding_vertex_gets_its_own_message_and_the_user_goes_on() {
     let Some(mut run) = testing::run::<Vjezba2>(Some(SIZE), &script) else {
         return;
     };
-    let message = |run: &TestRun<Vjezba2>| run.exercise().last_message.clone().unwrap_or_default();
+    let message = |run: &TestRun<Vjezba2>| run.console().last().cloned().unwrap_or_default();
     assert_eq!(run.exercise().vertices, polygon(&[(0, 0), (10, 0)]));
     assert!(message(&run).contains("fold"), "{}", message(&run));
     assert!(!message(&run).contains("concave"), "{}", message(&run));
@@ -385,6 +379,26 @@ fn extras_and_clear() {
     assert!(fragments_of(&run, FILL_COLOR).is_empty());
 }
 
+/// The switches say their new state on the console, as the user reads it after each key.
+#[test]
+fn switch_keys_print_their_on_off_line() {
+    let Some(mut run) = testing::run::<Vjezba2>(Some(SIZE), "key k") else {
+        return;
+    };
+    assert_eq!(
+        run.console().last().map(String::as_str),
+        Some("concave polygons allowed: on")
+    );
+    run.script("key k; key e");
+    assert_eq!(
+        run.console()[run.console().len() - 2..],
+        [
+            "concave polygons allowed: off",
+            "raster by distance to the nearest edge: on"
+        ]
+    );
+}
+
 #[test]
 fn the_raster_is_uploaded_only_when_it_changed() {
     let Some(mut run) = testing::run::<Vjezba2>(Some(SIZE), "frames 4") else {
@@ -419,7 +433,7 @@ fn key_u_prints_the_interior_angle_of_the_last_three_vertices() {
         return;
     };
     assert_eq!(
-        run.exercise().last_message.as_deref(),
+        run.console().last().map(String::as_str),
         Some("interior angle at vertex 2: 90.0 degrees")
     );
     assert_eq!(run.gl_errors(), 0);

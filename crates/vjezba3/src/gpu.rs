@@ -8,7 +8,7 @@
 use std::rc::Rc;
 
 use anyhow::Context as _;
-use irg_core::gl::as_bytes;
+use irg_core::gl::{as_bytes, GlError, GlObject};
 use irg_core::glam::{Vec2, Vec3};
 use irg_core::glow::{self, HasContext};
 
@@ -86,23 +86,35 @@ impl Gpu {
     pub fn new(gl: &Rc<glow::Context>) -> anyhow::Result<Gpu> {
         // SAFETY: objects are created on the current context and configured before any draw.
         unsafe {
-            let vao = gl.create_vertex_array().map_err(anyhow::Error::msg)?;
+            let vao = gl
+                .create_vertex_array()
+                .map_err(GlError::creating(GlObject::VertexArray))?;
             gl.bind_vertex_array(Some(vao));
-            let positions = gl.create_buffer().map_err(anyhow::Error::msg)?;
+            let positions = gl
+                .create_buffer()
+                .map_err(GlError::creating(GlObject::Buffer))?;
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(positions));
             gl.enable_vertex_attrib_array(0);
             gl.vertex_attrib_pointer_f32(0, 2, glow::FLOAT, false, VEC2_BYTES as i32, 0);
-            let colors = gl.create_buffer().map_err(anyhow::Error::msg)?;
+            let colors = gl
+                .create_buffer()
+                .map_err(GlError::creating(GlObject::Buffer))?;
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(colors));
             gl.enable_vertex_attrib_array(1);
             gl.vertex_attrib_pointer_f32(1, 3, glow::FLOAT, false, VEC3_BYTES as i32, 0);
             // The element buffer binding is VAO state: bind it while the VAO is bound.
-            let elements = gl.create_buffer().map_err(anyhow::Error::msg)?;
+            let elements = gl
+                .create_buffer()
+                .map_err(GlError::creating(GlObject::Buffer))?;
             gl.bind_buffer(glow::ELEMENT_ARRAY_BUFFER, Some(elements));
 
-            let square_vao = gl.create_vertex_array().map_err(anyhow::Error::msg)?;
+            let square_vao = gl
+                .create_vertex_array()
+                .map_err(GlError::creating(GlObject::VertexArray))?;
             gl.bind_vertex_array(Some(square_vao));
-            let square_vbo = gl.create_buffer().map_err(anyhow::Error::msg)?;
+            let square_vbo = gl
+                .create_buffer()
+                .map_err(GlError::creating(GlObject::Buffer))?;
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(square_vbo));
             gl.buffer_data_u8_slice(
                 glow::ARRAY_BUFFER,

@@ -14,6 +14,7 @@ use irg_core::app::{on_off, toggle, Control, Ctx, Exercise, Input, Key, MouseBut
 use irg_core::gl::Shader;
 use irg_core::glam::{Vec2, Vec3, Vec4};
 use irg_core::glow::{self, HasContext};
+use irg_core::input::window_edge_to_ndc;
 
 pub use drawing::Drawing;
 pub use gpu::{DrawCall, DrawMode, Gpu};
@@ -63,10 +64,9 @@ pub struct Vjezba3 {
 /// A rectangle in window pixels (origin top-left, `x1`/`y1` exclusive) as `u_rect` of square.vert:
 /// (x0, y0, x1, y1) in NDC.
 fn ndc_rect(size: (u32, u32), x0: u32, y0: u32, x1: u32, y1: u32) -> Vec4 {
-    let (w, h) = (size.0.max(1) as f32, size.1.max(1) as f32);
-    let x = |px: u32| 2.0 * px as f32 / w - 1.0;
-    let y = |py: u32| 1.0 - 2.0 * py as f32 / h;
-    Vec4::new(x(x0), y(y0), x(x1), y(y1))
+    let corner = |x: u32, y: u32| window_edge_to_ndc(f64::from(x), f64::from(y), size);
+    let (a, b) = (corner(x0, y0), corner(x1, y1));
+    Vec4::new(a.x, a.y, b.x, b.y)
 }
 
 impl Vjezba3 {
@@ -86,42 +86,43 @@ impl Vjezba3 {
         (c, c)
     }
 
-    fn print_color(&self) {
+    fn print_color(&self, ctx: &mut Ctx) {
         let c = self.picker.color;
-        println!(
+        ctx.say(format!(
             "colour ({:.1}, {:.1}, {:.1}), +/- change {}",
             c.x,
             c.y,
             c.z,
             self.picker.component_name()
-        );
+        ));
     }
 
-    fn switch(flag: &mut bool, what: &str) {
-        println!("{what}: {}", on_off(toggle(flag)));
+    fn switch(ctx: &mut Ctx, flag: &mut bool, what: &str) {
+        ctx.say(format!("{what}: {}", on_off(toggle(flag))));
     }
 
-    fn key(&mut self, key: Key) {
+    fn key(&mut self, ctx: &mut Ctx, key: Key) {
         if self.picker.key(key) {
             // The pointer vertex takes the current colour; it matters only while it is drawn.
             self.pointer_dirty |= self.rubber_band;
-            self.print_color();
+            self.print_color(ctx);
             return;
         }
         match key {
             Key::Char('l') => Self::switch(
+                ctx,
                 &mut self.lines,
                 "thick lines (GL_LINE_STRIP widened to quads)",
             ),
             Key::Char('e') => {
-                Self::switch(&mut self.rubber_band, "rubber-band triangle");
+                Self::switch(ctx, &mut self.rubber_band, "rubber-band triangle");
                 self.pointer_dirty |= self.rubber_band;
             }
-            Key::Char('t') => Self::switch(&mut self.animate, "vertex colours over time"),
-            Key::Char('f') => Self::switch(&mut self.frag_coord, "colours by gl_FragCoord"),
+            Key::Char('t') => Self::switch(ctx, &mut self.animate, "vertex colours over time"),
+            Key::Char('f') => Self::switch(ctx, &mut self.frag_coord, "colours by gl_FragCoord"),
             Key::Char('s') => {
                 self.mode = self.mode.next();
-                println!("drawing with {}", self.mode.describe());
+                ctx.say(format!("drawing with {}", self.mode.describe()));
             }
             Key::Backspace => self.dirty |= self.drawing.undo(),
             Key::Char('c') => {
@@ -222,7 +223,7 @@ impl Exercise for Vjezba3 {
                 self.pointer = ctx.window_to_ndc(x, y);
                 self.pointer_dirty |= self.rubber_band;
             }
-            Input::KeyPress(key) => self.key(key),
+            Input::KeyPress(key) => self.key(ctx, key),
             _ => {}
         }
     }

@@ -1,3 +1,4 @@
+//! Runs `Vjezba3` in a window or headless; the lab is in lib.rs, where the tests drive it.
 fn main() -> std::process::ExitCode {
     irg_core::run::<vjezba3::Vjezba3>()
 }

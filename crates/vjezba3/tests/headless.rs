@@ -342,7 +342,7 @@ fn key_t_cycles_vertex_colours_by_the_time() {
     for script in ["key t; frames 30", "frames 47"] {
         run.script(script);
         assert!(run.exercise().animate);
-        let t = run.run.ctx().time();
+        let t = run.ctx().time();
         let solid = animated(red, t);
         let mixed = (2.0 * animated(red, t) + animated(green, t)) / 3.0;
         for (i, want) in [(0, solid), (1, mixed)] {
@@ -435,6 +435,29 @@ fn the_bar_shows_the_selected_component() {
         assert!(near(run.pixel(cx, cy), rgb8(INITIAL_COLOR.into()), 1));
     }
     assert_eq!(run.gl_errors(), 0);
+}
+
+/// The console names the component + and - now change, each switch's new state and the draw
+/// call S chose.
+#[test]
+fn keys_are_reported_on_the_console() {
+    let Some(mut run) = testing::run::<Vjezba3>(Some(SIZE), "key g") else {
+        return;
+    };
+    let last = |run: &testing::TestRun<Vjezba3>| run.console().last().cloned().unwrap_or_default();
+    assert!(last(&run).ends_with("+/- change green"), "{}", last(&run));
+    run.script("key l");
+    assert_eq!(
+        last(&run),
+        "thick lines (GL_LINE_STRIP widened to quads): on"
+    );
+    run.script("key s");
+    assert_eq!(
+        last(&run),
+        "drawing with glDrawElements + GL_TRIANGLE_STRIP"
+    );
+    run.script("key l");
+    assert!(run.said("thick lines (GL_LINE_STRIP widened to quads): off"));
 }
 
 /// Length of the run of black pixels through `(x, y)` along `(dx, dy)`.

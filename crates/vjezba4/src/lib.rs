@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
 use irg_core::app::{Control, Ctx, Exercise, Input, Key};
+use irg_core::assets::same_file;
 use irg_core::geometry::{
     classify_point_convex, face_normal, planes_of, point_in_mesh_ray_cast, Aabb, BodyPoint,
     GeometryError,
@@ -182,14 +183,6 @@ pub fn resource_models(ctx: &Ctx) -> Vec<PathBuf> {
     models
 }
 
-/// Whether two paths name the same file (compared canonically when both exist).
-fn same_file(a: &Path, b: &Path) -> bool {
-    match (a.canonicalize(), b.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => a == b,
-    }
-}
-
 /// File name of a model for messages.
 fn short_name(path: &Path) -> String {
     path.file_name().map_or_else(
@@ -265,7 +258,7 @@ impl Vjezba4 {
 
     /// Shows model `index` of [`Vjezba4::models`], normalised or not. A model that fails to load is
     /// reported and the current one stays.
-    pub fn show(&mut self, ctx: &Ctx, index: usize, normalise: bool) {
+    pub fn show(&mut self, ctx: &mut Ctx, index: usize, normalise: bool) {
         let Some(path) = self.models.get(index) else {
             return;
         };
@@ -277,14 +270,14 @@ impl Vjezba4 {
                 self.current = index;
                 self.normalised = normalise;
                 self.verdicts.clear();
-                self.print_model();
+                self.print_model(ctx);
             }
             Err(e) => eprintln!("error: {e:#}; still showing {}", self.model_name()),
         }
     }
 
     /// Runs both point tests on [`probe_points`] of the mesh as shown, stores and prints them.
-    pub fn test_points(&mut self) {
+    pub fn test_points(&mut self, ctx: &mut Ctx) {
         match classify_probe_points(self.mesh.positions(), self.mesh.indices()) {
             Ok(v) => self.verdicts = v,
             Err(e) => {
@@ -292,11 +285,11 @@ impl Vjezba4 {
                 return;
             }
         }
-        println!(
+        ctx.say(format!(
             "point tests on {} ({} triangles):",
             self.model_name(),
             self.mesh.triangle_count()
-        );
+        ));
         for v in &self.verdicts {
             let p = v.point;
             let plane = match v.plane_test {
@@ -309,23 +302,23 @@ impl Vjezba4 {
             } else {
                 "outside"
             };
-            println!(
+            ctx.say(format!(
                 "  {:32} ({:7.3}, {:7.3}, {:7.3})  plane test: {plane:15} ray casting: {ray}",
                 v.label, p.x, p.y, p.z
-            );
+            ));
         }
         let disagree = self
             .verdicts
             .iter()
             .any(|v| (v.plane_test != BodyPoint::Outside) != v.ray_cast_inside);
         if disagree {
-            println!("  the tests disagree: the body is not convex, so the plane test does not apply (question 7)");
+            ctx.say("  the tests disagree: the body is not convex, so the plane test does not apply (question 7)");
         }
     }
 
-    fn print_model(&self) {
+    fn print_model(&self, ctx: &mut Ctx) {
         let b = self.bounds;
-        println!(
+        ctx.say(format!(
             "{} ({} vertices, {} triangles), {}: bounds ({:.3}, {:.3}, {:.3}) .. ({:.3}, {:.3}, {:.3})",
             self.model_name(),
             self.mesh.positions().len(),
@@ -337,7 +330,7 @@ impl Vjezba4 {
             b.max.x,
             b.max.y,
             b.max.z
-        );
+        ));
     }
 }
 
@@ -380,7 +373,7 @@ impl Exercise for Vjezba4 {
             }
         };
         let loaded = load(ctx, &first, true)?;
-        let mut volume = Lines::new(ctx.gl_rc()).map_err(anyhow::Error::msg)?;
+        let mut volume = Lines::new(ctx.gl_rc())?;
         volume.set(&cube_edges(), &[Vec3::from(VOLUME_COLOR)]);
         let exercise = Vjezba4 {
             mesh: loaded.mesh,
@@ -396,7 +389,7 @@ impl Exercise for Vjezba4 {
             show_volume: true,
             view: View::Front,
         };
-        exercise.print_model();
+        exercise.print_model(ctx);
         Ok(exercise)
     }
 
@@ -413,7 +406,7 @@ impl Exercise for Vjezba4 {
                 self.show(ctx, (self.current + step) % n, self.normalised);
             }
             Key::Char('n') => self.show(ctx, self.current, !self.normalised),
-            Key::Char('p') => self.test_points(),
+            Key::Char('p') => self.test_points(ctx),
             Key::Char('c') => self.show_volume = !self.show_volume,
             Key::Char('v') => {
                 self.view = match self.view {

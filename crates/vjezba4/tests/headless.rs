@@ -165,6 +165,40 @@ fn plane_test_fails_on_the_concave_head_where_ray_casting_does_not() {
     assert!(run.exercise().verdicts.is_empty());
 }
 
+/// The console names the model shown (at the start and after N), and P prints a line per probe
+/// point and says when the two tests disagree.
+#[test]
+fn the_model_and_the_point_tests_are_reported_on_the_console() {
+    let Some(mut run) = testing::run::<Vjezba4>(Some(SIZE), "key p") else {
+        return;
+    };
+    let console = run.console();
+    assert!(
+        console[0].starts_with("glava.obj (") && console[0].contains("normalised: bounds"),
+        "{console:?}"
+    );
+    let header = console
+        .iter()
+        .position(|l| l.starts_with("point tests on glava.obj ("))
+        .unwrap_or_else(|| panic!("{console:?}"));
+    let verdicts = &console[header + 1..];
+    assert_eq!(
+        verdicts.len(),
+        run.exercise().verdicts.len() + 1,
+        "{verdicts:?}"
+    );
+    assert!(
+        verdicts[0].contains("plane test: outside") && verdicts[0].contains("ray casting: inside")
+    );
+    assert!(verdicts.last().unwrap().contains("the tests disagree"));
+    run.script("key n");
+    let last = run.console().last().unwrap();
+    assert!(
+        last.starts_with("glava.obj (") && last.contains("as in the file"),
+        "{last}"
+    );
+}
+
 #[test]
 fn keys_cycle_the_models_and_the_view() {
     let Some(mut run) = testing::run::<Vjezba4>(Some((300, 200)), "") else {
@@ -430,9 +464,8 @@ fn key_v_turns_the_view_by_the_three_quarter_rotation() {
 
 #[test]
 fn a_model_from_the_command_line_joins_the_list_first() {
-    let dir = std::env::temp_dir().join(format!("vjezba4-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join("tetra.obj");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("tetra.obj");
     std::fs::write(
         &path,
         "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
@@ -447,13 +480,13 @@ fn a_model_from_the_command_line_joins_the_list_first() {
         (0, "tetra.obj")
     );
     assert_eq!(run.exercise().mesh().triangle_count(), 4);
-    drop(run);
-    let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]
 fn a_bad_model_path_is_an_error() {
-    let missing = std::env::temp_dir().join("vjezba4-no-such-model.obj");
+    // A fresh empty folder: the name surely does not exist there.
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("vjezba4-no-such-model.obj");
     match HeadlessRun::<Vjezba4>::new(Some((64, 64)), Some(&missing)) {
         Err(StartError::Exercise(e)) => {
             let msg = format!("{e:#}");
@@ -466,6 +499,7 @@ fn a_bad_model_path_is_an_error() {
             assert!(std::env::var_os("CI").is_none(), "{e}");
             eprintln!("skipped: {e}");
         }
+        Err(e) => panic!("a missing model gave the wrong error: {e}"),
         Ok(_) => panic!("a missing model started"),
     }
 }

@@ -128,8 +128,8 @@ impl Lab5Scene {
             });
         }
         let lines_shader = ctx.load_shader(&["common/lines.vert", "common/lines.frag"])?;
-        let axes = Lines::axes(ctx.gl_rc(), 2.5).map_err(anyhow::Error::msg)?;
-        let local_axes = Lines::axes(ctx.gl_rc(), 1.5).map_err(anyhow::Error::msg)?;
+        let axes = Lines::axes(ctx.gl_rc(), 2.5)?;
+        let local_axes = Lines::axes(ctx.gl_rc(), 1.5)?;
         Ok(Lab5Scene {
             renderer,
             camera: Camera::default(),
@@ -207,7 +207,7 @@ impl Lab5Scene {
     /// Handles steering and the keys of [`SCENE_KEYS`]; returns whether the event was used.
     pub fn input(&mut self, ctx: &mut Ctx, event: &Input) -> bool {
         let mut controls = self.controls;
-        let used = controls.input(ctx, event, self.target_mut());
+        let used = ctx.steer(&mut controls, event, self.target_mut());
         self.controls = controls;
         if used {
             return true;
@@ -241,7 +241,7 @@ impl Lab5Scene {
     pub fn update(&mut self, ctx: &Ctx, dt: f32) {
         // The windowed runner keeps drawing frames while a movement key is held.
         let controls = self.controls;
-        controls.update(ctx, dt, self.target_mut());
+        controls.update(ctx.keys(), dt, self.target_mut());
     }
 
     /// Whether the manual's check of figure 5.2c is shown: switched on by R and the camera not

@@ -45,7 +45,7 @@ fn the_check_fails_for_a_wrong_camera() {
     let Some(mut run) = testing::run::<Vjezba5a>(Some(SIZE), "") else {
         return;
     };
-    run.run.exercise_mut().scene.camera =
+    run.exercise_mut().scene.camera =
         Camera::looking_at(Vec3::new(3.0, 4.0, 1.2), Vec3::ZERO, Vec3::Y);
     let image = run.image.clone();
     run.script("");

@@ -1,3 +1,4 @@
+//! Runs `Vjezba5b` in a window or headless; the lab is in lib.rs, where the tests drive it.
 fn main() -> std::process::ExitCode {
     irg_core::run::<vjezba5b::Vjezba5b>()
 }

@@ -96,7 +96,7 @@ fn own_matrices_equal_glams() {
     let own_models: Vec<Mat4> = (0..2)
         .map(|i| run.exercise().scene.model_matrix(i))
         .collect();
-    let scene = &mut run.run.exercise_mut().scene;
+    let scene = &mut run.exercise_mut().scene;
     scene.matrices = MatrixSource::Glam;
     assert!(own_view.abs_diff_eq(scene.view_matrix(), 1e-5));
     assert!(own_view.abs_diff_eq(scene.camera.view_matrix(), 1e-5));

@@ -87,7 +87,7 @@ fn back_samples(e: &Expected) -> Vec<Vec2> {
 }
 
 fn show_only(run: &mut TestRun<Vjezba6>, body: usize, eye: Vec3) {
-    let scene = &mut run.run.exercise_mut().scene;
+    let scene = &mut run.exercise_mut().scene;
     let centre = scene.renderer.objects[body].transform.position;
     for (i, o) in scene.renderer.objects.iter_mut().enumerate() {
         o.visible = i == body;
@@ -124,7 +124,7 @@ fn gpu_front_faces_equal_the_cpus_for_both_algorithms() {
             );
 
             // With culling off the same samples are drawn: the check above can fail.
-            run.run.exercise_mut().set_culling(Culling::Off);
+            run.exercise_mut().set_culling(Culling::Off);
             run.script("");
             let all = Picture::new(SIZE.0, SIZE.1, run.image.as_raw());
             let shown = samples
@@ -136,7 +136,7 @@ fn gpu_front_faces_equal_the_cpus_for_both_algorithms() {
                 "body {body}, eye {eye}: {shown} of {}",
                 samples.len()
             );
-            run.run.exercise_mut().set_culling(Culling::Shaders);
+            run.exercise_mut().set_culling(Culling::Shaders);
         }
     }
     assert_eq!(run.gl_errors(), 0);
@@ -149,7 +149,7 @@ fn opengl_culling_draws_the_same_edges() {
         return;
     };
     for eye in [Vec3::new(3.0, 4.0, 1.0), Vec3::new(-3.0, -2.0, 4.0)] {
-        run.run.exercise_mut().scene.camera = Camera::looking_at(eye, Vec3::ZERO, Vec3::Y);
+        run.exercise_mut().scene.camera = Camera::looking_at(eye, Vec3::ZERO, Vec3::Y);
         run.script("");
         let ours = run.image.clone();
         run.script("key g");
@@ -406,7 +406,7 @@ fn gpu_kept_faces(run: &TestRun<Vjezba6>, body: usize) -> Vec<bool> {
     shader.set_vec3("u_eye", scene.camera.transform.position);
     shader.set_bool("u_cull", true);
     shader.set_bool("u_drop_z", false);
-    let gl = run.run.ctx().gl();
+    let gl = run.ctx().gl();
     let mesh = scene.renderer.mesh(scene.renderer.objects[body].mesh);
     let faces = mesh.indices().len() / 3;
     // SAFETY: plain draws and queries on the current context, with the mesh's own VAO.
@@ -541,7 +541,7 @@ fn culling_is_right_for_faces_crossing_the_eye_plane_or_behind_the_eye() {
             centre + Vec3::new(-0.9, 0.6, -0.72),
         ];
         for eye in eyes {
-            let scene = &mut run.run.exercise_mut().scene;
+            let scene = &mut run.exercise_mut().scene;
             for (i, o) in scene.renderer.objects.iter_mut().enumerate() {
                 o.visible = i == body;
             }
@@ -587,7 +587,7 @@ fn culling_is_right_for_faces_crossing_the_eye_plane_or_behind_the_eye() {
             .transform
             .position;
         let eye = centre + Vec3::new(0.1, 0.2, 1.6);
-        let scene = &mut run.run.exercise_mut().scene;
+        let scene = &mut run.exercise_mut().scene;
         for (i, o) in scene.renderer.objects.iter_mut().enumerate() {
             o.visible = i == body;
         }

@@ -137,8 +137,6 @@ pub struct Vjezba7 {
     pub n_point: bool,
     /// Whether the model is drawn as a wireframe (else flat).
     pub wireframe: bool,
-    /// The last message printed (a point added, a curve that cannot be built, ...).
-    pub last_message: Option<String>,
     polygon: Lines,
     markers: Lines,
     axes: Lines,
@@ -161,47 +159,41 @@ impl Vjezba7 {
     }
 
     /// Adds a control point with the orientation to interpolate there, and rebuilds the curves.
-    pub fn add_point(&mut self, position: Vec3, orientation: Quat) {
+    pub fn add_point(&mut self, ctx: &mut Ctx, position: Vec3, orientation: Quat) {
         self.points.push(position);
         self.orientations.push(orientation);
-        self.say(format!(
+        ctx.say(format!(
             "point {}: ({:.3}, {:.3}, {:.3})",
             self.points.len(),
             position.x,
             position.y,
             position.z
         ));
-        self.refresh();
+        self.refresh(ctx);
     }
 
     /// Removes the newest point.
-    pub fn remove_last_point(&mut self) {
+    pub fn remove_last_point(&mut self, ctx: &mut Ctx) {
         if self.points.pop().is_some() {
             self.orientations.pop();
-            self.say(format!(
+            ctx.say(format!(
                 "removed the last point, {} left",
                 self.points.len()
             ));
-            self.refresh();
+            self.refresh(ctx);
         }
     }
 
     /// Removes every point.
-    pub fn clear_points(&mut self) {
+    pub fn clear_points(&mut self, ctx: &mut Ctx) {
         self.points.clear();
         self.orientations.clear();
-        self.say("all points removed".to_owned());
-        self.refresh();
-    }
-
-    /// Prints a message the lab's user should see and keeps it for tests.
-    fn say(&mut self, message: String) {
-        println!("{message}");
-        self.last_message = Some(message);
+        ctx.say("all points removed");
+        self.refresh(ctx);
     }
 
     /// Sends the changed points to every curve and reports the curves that cannot be drawn.
-    fn refresh(&mut self) {
+    fn refresh(&mut self, ctx: &mut Ctx) {
         let black = Vec3::from(POLYGON);
         self.polygon.set(&self.points, &[black]);
         let crosses: Vec<Vec3> = self
@@ -236,19 +228,19 @@ impl Vjezba7 {
         .filter_map(|r| r.err().map(|e| e.to_string()))
         .collect();
         for p in problems {
-            self.say(p);
+            ctx.say(p);
         }
     }
 
     /// Starts the flight (when the interpolating curve exists) or stops it.
     pub fn toggle_flight(&mut self, ctx: &mut Ctx) {
         if self.flight.take().is_some() {
-            self.say("flight stopped".to_owned());
+            ctx.say("flight stopped");
         } else if let Err(e) = self.interpolating.status() {
-            self.say(format!("cannot fly: {e}"));
+            ctx.say(format!("cannot fly: {e}"));
         } else {
             self.flight = Some(0.0);
-            self.say(format!(
+            ctx.say(format!(
                 "flight along the {} ({:.2} units) at {:.2} units/s, looking {}",
                 self.interpolating.kind(),
                 self.interpolating.arc_length().length(),
@@ -287,7 +279,7 @@ impl Vjezba7 {
         Some(pose)
     }
 
-    fn set_samples(&mut self, samples: usize) {
+    fn set_samples(&mut self, ctx: &mut Ctx, samples: usize) {
         let samples = samples.clamp(Curve::MIN_SAMPLES, MAX_SAMPLES);
         self.approximating.set_samples(samples);
         self.interpolating.set_samples(samples);
@@ -296,7 +288,7 @@ impl Vjezba7 {
         } else {
             String::new()
         };
-        self.say(format!("{samples} samples per curve{gs}"));
+        ctx.say(format!("{samples} samples per curve{gs}"));
     }
 
     /// Whether the geometry shader draws the cyan cubic now (it takes exactly four points).
@@ -329,7 +321,7 @@ impl Exercise for Vjezba7 {
             .normalize()
             .with_context(|| format!("normalising the model {}", path.display()))?;
         let gl = ctx.gl_rc();
-        let lines = || Lines::new(gl).map_err(anyhow::Error::msg);
+        let lines = || Lines::new(gl);
         let curve = |kind, color| Curve::new(gl, kind, DEFAULT_SAMPLES, Vec3::from(color));
         Ok(Vjezba7 {
             camera: Camera::default(),
@@ -344,10 +336,9 @@ impl Exercise for Vjezba7 {
             geometry_shader: false,
             n_point: false,
             wireframe: true,
-            last_message: None,
             polygon: lines()?,
             markers: lines()?,
-            axes: Lines::axes(gl, AXES).map_err(anyhow::Error::msg)?,
+            axes: Lines::axes(gl, AXES)?,
             gs_points: lines()?,
             model,
             lines_shader,
@@ -357,24 +348,25 @@ impl Exercise for Vjezba7 {
     }
 
     fn input(&mut self, ctx: &mut Ctx, event: &Input) {
-        if self.controls.input(ctx, event, &mut self.camera.transform) {
+        if ctx.steer(&mut self.controls, event, &mut self.camera.transform) {
             return;
         }
         let Input::KeyPress(key) = event else { return };
         match key {
             Key::Char('p') if self.flight.is_some() => {
-                self.say("stop the flight (Space) before adding points".to_owned())
+                ctx.say("stop the flight (Space) before adding points")
             }
             Key::Char('p') => self.add_point(
+                ctx,
                 self.camera.transform.position,
                 self.camera.transform.orientation,
             ),
-            Key::Backspace => self.remove_last_point(),
-            Key::Char('c') => self.clear_points(),
+            Key::Backspace => self.remove_last_point(ctx),
+            Key::Char('c') => self.clear_points(ctx),
             Key::Space => self.toggle_flight(ctx),
             Key::Char('l') => {
                 self.look = self.look.next();
-                self.say(format!("the flight looks {}", self.look.describe()));
+                ctx.say(format!("the flight looks {}", self.look.describe()));
             }
             Key::Char('g') => {
                 self.geometry_shader = !self.geometry_shader;
@@ -383,7 +375,7 @@ impl Exercise for Vjezba7 {
                 } else {
                     "on the CPU"
                 };
-                self.say(format!("curves built {how}"));
+                ctx.say(format!("curves built {how}"));
             }
             Key::Char('n') => {
                 self.n_point = !self.n_point;
@@ -392,11 +384,11 @@ impl Exercise for Vjezba7 {
                 } else {
                     "the cubic of the last four points"
                 };
-                self.say(format!("interpolating curve: {kind}"));
-                self.refresh();
+                ctx.say(format!("interpolating curve: {kind}"));
+                self.refresh(ctx);
             }
-            Key::Plus => self.set_samples(self.approximating.samples() * 2),
-            Key::Minus => self.set_samples(self.approximating.samples() / 2),
+            Key::Plus => self.set_samples(ctx, self.approximating.samples() * 2),
+            Key::Minus => self.set_samples(ctx, self.approximating.samples() / 2),
             Key::Up => self.speed *= 1.5,
             Key::Down => self.speed /= 1.5,
             Key::Char('f') => self.wireframe = !self.wireframe,
@@ -406,7 +398,8 @@ impl Exercise for Vjezba7 {
 
     fn update(&mut self, ctx: &mut Ctx, dt: f32) {
         let Some(flown) = self.flight else {
-            self.controls.update(ctx, dt, &mut self.camera.transform);
+            self.controls
+                .update(ctx.keys(), dt, &mut self.camera.transform);
             return;
         };
         let length = self.interpolating.arc_length().length();

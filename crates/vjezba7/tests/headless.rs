@@ -5,7 +5,7 @@ use image::RgbaImage;
 use irg_core::geometry::bezier_tangent;
 use irg_core::glam::{Mat4, Quat, Vec2, Vec3};
 use irg_core::scene::{Camera, Curve, CurveKind};
-use irg_core::testing::{self, assert_golden, near, rgb8, Tolerance};
+use irg_core::testing::{self, assert_golden, near, rgb8, TestRun, Tolerance};
 use vjezba5a::check::{in_local_frame, segment_distance, to_image, MANUAL_KEY_AXES};
 use vjezba7::{LookMode, Vjezba7, APPROXIMATING, INTERPOLATING, POLYGON};
 
@@ -17,6 +17,11 @@ const FOUR_POINTS: &str = "key p; down w; frames 45; up w; down a; frames 45; up
     key tab; mouse 60 0; key p; down w; frames 45; up w; down d; frames 90; up d; mouse -40 30; \
     key p; down q; frames 45; up q; down s; frames 60; up s; down d; frames 30; up d; \
     mouse 0 -30; key p; mouse -140 -90; down s; frames 150; up s";
+
+/// The last line the exercise said.
+fn last_said(run: &TestRun<Vjezba7>) -> &str {
+    run.console().last().map_or("", String::as_str)
+}
 
 fn count(image: &RgbaImage, color: [f32; 3]) -> usize {
     image.pixels().filter(|p| near(p.0, rgb8(color), 6)).count()
@@ -185,9 +190,9 @@ fn scripted_points_draw_polygon_and_both_curves() {
     assert!(ex.approximating.error().is_none() && ex.interpolating.error().is_none());
     assert_eq!(ex.approximating.vertices().len(), vjezba7::DEFAULT_SAMPLES);
     assert!(
-        ex.last_message.as_deref().unwrap().starts_with("point 4"),
+        last_said(&run).starts_with("point 4"),
         "{:?}",
-        ex.last_message
+        last_said(&run)
     );
     let (black, purple, cyan) = (
         count(&run.image, POLYGON),
@@ -227,7 +232,7 @@ fn curves_upload_only_when_the_points_change() {
     );
 
     // The same on a curve of its own.
-    let gl = run.run.ctx().gl_rc().clone();
+    let gl = run.ctx().gl_rc().clone();
     let mut curve = Curve::new(&gl, CurveKind::Approximating, 4, Vec3::ONE).unwrap();
     assert_eq!(curve.uploads(), 1);
     let pts = [Vec3::ZERO, Vec3::X, Vec3::Y];
@@ -349,7 +354,7 @@ fn too_few_coincident_and_bad_points_give_messages() {
     let Some(mut run) = testing::run::<Vjezba7>(Some(SIZE), "key p") else {
         return;
     };
-    let message = run.exercise().last_message.clone().unwrap();
+    let message = last_said(&run);
     assert!(
         message.contains("at least 4 points, there are 1"),
         "{message}"
@@ -357,21 +362,16 @@ fn too_few_coincident_and_bad_points_give_messages() {
     assert!(run.exercise().approximating.error().is_some());
     assert_eq!(count(&run.image, APPROXIMATING), 0);
     run.script("key space");
-    assert!(run
-        .exercise()
-        .last_message
-        .as_deref()
-        .unwrap()
-        .starts_with("cannot fly"));
+    assert!(last_said(&run).starts_with("cannot fly"));
     assert_eq!(run.exercise().flight, None);
 
     // Four points without moving the camera.
     run.script("key p; key p; key p");
     let ex = run.exercise();
     assert!(
-        ex.last_message.as_deref().unwrap().contains("coincide"),
+        last_said(&run).contains("coincide"),
         "{:?}",
-        ex.last_message
+        last_said(&run)
     );
     assert!(ex.interpolating.vertices().is_empty() && ex.approximating.vertices().is_empty());
     run.script("key space; frames 5");
@@ -379,22 +379,19 @@ fn too_few_coincident_and_bad_points_give_messages() {
     assert_eq!(count(&run.image, INTERPOLATING), 0);
 
     // A NaN point (no camera makes one, a student's code might): a message, no NaN vertices.
-    run.run
-        .exercise_mut()
-        .add_point(Vec3::new(f32::NAN, 1.0, 0.0), Quat::IDENTITY);
+    let (ex, ctx) = run.exercise_and_ctx();
+    ex.add_point(ctx, Vec3::new(f32::NAN, 1.0, 0.0), Quat::IDENTITY);
     run.script("frames 1");
     let ex = run.exercise();
-    assert!(
-        ex.last_message.as_deref().unwrap().contains("NaN"),
-        "{:?}",
-        ex.last_message
-    );
+    assert!(last_said(&run).contains("NaN"), "{:?}", last_said(&run));
     assert!(ex.approximating.vertices().is_empty() && ex.interpolating.vertices().is_empty());
 
     // Eighty points through which one polynomial should pass: the system is singular in f64.
     run.script("key c");
     for i in 0..80 {
-        run.run.exercise_mut().add_point(
+        let (ex, ctx) = run.exercise_and_ctx();
+        ex.add_point(
+            ctx,
             Vec3::new(i as f32 * 0.05, (i % 3) as f32 * 0.1, 0.0),
             Quat::IDENTITY,
         );
@@ -402,9 +399,9 @@ fn too_few_coincident_and_bad_points_give_messages() {
     run.script("key n");
     let ex = run.exercise();
     assert!(
-        ex.last_message.as_deref().unwrap().contains("singular"),
+        last_said(&run).contains("singular"),
         "{:?}",
-        ex.last_message
+        last_said(&run)
     );
     assert!(ex.interpolating.vertices().is_empty());
     assert!(ex.approximating.vertices().iter().all(|v| v.is_finite()));
@@ -563,21 +560,12 @@ fn key_p_appends_the_cameras_pose() {
         assert_eq!(ex.points()[k], camera.position, "point {}", k + 1);
         assert_eq!(ex.orientations()[k], camera.orientation, "point {}", k + 1);
     }
-    assert!(run
-        .exercise()
-        .last_message
-        .as_deref()
-        .unwrap()
-        .starts_with("point 5"));
+    assert!(last_said(&run).starts_with("point 5"));
     run.script("key space; frames 10; key p");
     let ex = run.exercise();
     assert!(ex.flight.is_some());
     assert_eq!(ex.points().len(), 5, "P during the flight adds nothing");
-    assert!(ex
-        .last_message
-        .as_deref()
-        .unwrap()
-        .starts_with("stop the flight"));
+    assert!(last_said(&run).starts_with("stop the flight"));
     assert_eq!(run.gl_errors(), 0);
 }
 
@@ -597,10 +585,7 @@ fn backspace_removes_the_last_point_and_c_all() {
     let ex = run.exercise();
     assert_eq!(ex.points(), &points[..4]);
     assert_eq!(ex.orientations(), &orientations[..4]);
-    assert_eq!(
-        ex.last_message.as_deref(),
-        Some("removed the last point, 4 left")
-    );
+    assert_eq!(last_said(&run), "removed the last point, 4 left");
     assert_eq!(ex.interpolating.control().len(), 4);
     assert!(ex
         .interpolating
@@ -612,7 +597,7 @@ fn backspace_removes_the_last_point_and_c_all() {
     let ex = run.exercise();
     assert_eq!(ex.points(), &points[..3]);
     assert_eq!(ex.orientations(), &orientations[..3]);
-    let message = ex.last_message.as_deref().unwrap();
+    let message = last_said(&run);
     assert!(
         message.contains("at least 4 points, there are 3"),
         "{message}"
@@ -676,7 +661,7 @@ fn plus_and_minus_change_the_samples_of_both_curves_within_2_to_256() {
                 "{expected}: {k}"
             );
         }
-        let message = ex.last_message.as_deref().unwrap();
+        let message = last_said(run);
         assert!(
             message.starts_with(&format!("{expected} samples per curve")),
             "{message}"
@@ -928,7 +913,7 @@ fn steering_keys_and_mouse_capture() {
     let start = Camera::default().transform;
     let step = run.exercise().controls.speed * 0.5;
     for (key, expected) in MANUAL_KEY_AXES {
-        run.run.exercise_mut().camera = Camera::default();
+        run.exercise_mut().camera = Camera::default();
         run.script(&format!("down {key}; frames 30; up {key}"));
         let delta = run.exercise().camera.transform.position - start.position;
         let local = in_local_frame(&start, delta);
@@ -939,7 +924,7 @@ fn steering_keys_and_mouse_capture() {
         );
     }
     for capture in ["key tab", "mclick 10 10"] {
-        run.run.exercise_mut().camera = Camera::default();
+        run.exercise_mut().camera = Camera::default();
         run.script(&format!("{capture}; mouse 50 0"));
         let ex = run.exercise();
         assert!(ex.controls.captured, "{capture}");

@@ -29,7 +29,7 @@ fn one_colour_per_triangle() {
     let Some(mut run) = checks::run_on::<Vjezba8a>(checks::quad_model(), "") else {
         return;
     };
-    checks::quad_scene(run.run.exercise_mut());
+    checks::quad_scene(run.exercise_mut());
     run.script("frames 1");
     // Lower-right triangle (1, -1) corner side and upper-left side, away from the diagonal.
     let lower: Vec<[u8; 4]> = [(130, 140), (150, 120), (160, 160), (120, 150)]

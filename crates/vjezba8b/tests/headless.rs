@@ -72,7 +72,7 @@ fn a_gouraud_faces_centre_is_never_brighter_than_its_brightest_corner() {
     /// a tenth of the face towards the centre, to stay inside it).
     fn centre_and_corners<M: vjezba8c::Method>() -> Option<(u32, [u32; 4])> {
         let mut run = testing::run::<ShadingDemo<M>>(Some(checks::SIZE), "key m")?;
-        setup(run.run.exercise_mut());
+        setup(run.exercise_mut());
         run.script("frames 1");
         let demo = run.exercise();
         let (w, h) = checks::SIZE;

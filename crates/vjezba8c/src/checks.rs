@@ -5,7 +5,6 @@
 //! [`irg_core::testing::run`] does, and panics with the numbers when the pixels are wrong.
 
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicU32, Ordering};
 
 use irg_core::glam::{Quat, Vec2, Vec3};
 use irg_core::scene::{Camera, Light, LightingOptions, Material, Transform};
@@ -36,33 +35,31 @@ pub fn tilted_quad_model() -> TempModel {
     )
 }
 
-/// A model file a check wrote into the temp folder; removed when dropped.
-pub struct TempModel(PathBuf);
+/// A model file a check wrote into its own temporary folder; the folder and the file are removed
+/// when this is dropped, also when the check panics.
+pub struct TempModel {
+    // Kept only to remove the folder on drop.
+    _dir: tempfile::TempDir,
+    path: PathBuf,
+}
 
 impl TempModel {
     /// Where the file is.
     pub fn path(&self) -> &std::path::Path {
-        &self.0
+        &self.path
     }
 }
 
-impl Drop for TempModel {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.0);
-    }
-}
-
-/// Writes `obj` to its own file in the temp folder (tests run in parallel threads, and one thread
-/// must not rewrite the file another is importing).
+/// Writes `obj` to `<name>.obj` in a fresh temporary folder of its own (tests run in parallel
+/// threads, and one thread must not rewrite the file another is importing).
 fn write_obj(name: &str, obj: &str) -> TempModel {
-    static NEXT: AtomicU32 = AtomicU32::new(0);
-    let n = NEXT.fetch_add(1, Ordering::Relaxed);
-    let path = std::env::temp_dir().join(format!(
-        "irglab-vjezba8-{name}-{}-{n}.obj",
-        std::process::id()
-    ));
+    let dir = tempfile::Builder::new()
+        .prefix(&format!("irglab-vjezba8-{name}-"))
+        .tempdir()
+        .unwrap_or_else(|e| panic!("cannot create a temporary folder: {e}"));
+    let path = dir.path().join(format!("{name}.obj"));
     std::fs::write(&path, obj).unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
-    TempModel(path)
+    TempModel { _dir: dir, path }
 }
 
 /// Runs `E` on a model a check wrote (see [`testing::run_with_model`]); the exercise imports it
@@ -306,7 +303,7 @@ pub fn assert_normal_matrix_keeps_normals_true<M: Method>() -> usize {
     let Some(mut run) = run_on::<ShadingDemo<M>>(tilted_quad_model(), "") else {
         return compared;
     };
-    let demo = run.run.exercise_mut();
+    let demo = run.exercise_mut();
     quad_scene(demo);
     place(demo);
     run.script("frames 1");
@@ -331,7 +328,7 @@ fn assert_model_matches_cpu<M: Method>(
     let Some(mut run) = run_on::<ShadingDemo<M>>(model, "") else {
         return 0;
     };
-    let demo = run.run.exercise_mut();
+    let demo = run.exercise_mut();
     quad_scene(demo);
     setup(demo);
     run.script("frames 1");
@@ -401,7 +398,7 @@ pub fn assert_back_lit_is_ambient_only<M: Method>() {
     let Some(mut run) = run_on::<ShadingDemo<M>>(quad_model(), "") else {
         return;
     };
-    let demo = run.run.exercise_mut();
+    let demo = run.exercise_mut();
     quad_scene(demo);
     demo.light.transform.position = Vec3::new(0.3, 0.2, -2.0);
     run.script("frames 1");
@@ -563,7 +560,7 @@ pub fn assert_components_add_up<M: Method>() -> usize {
     let Some(mut run) = run_on::<ShadingDemo<M>>(quad_model(), "") else {
         return 0;
     };
-    quad_scene(run.run.exercise_mut());
+    quad_scene(run.exercise_mut());
     run.script("frames 1");
     let initial = run.image.clone();
     let mut images = Vec::new();
@@ -632,7 +629,7 @@ pub fn assert_tone_maps_of_an_overflowing_sum<M: Method>() {
     let Some(mut run) = run_on::<ShadingDemo<M>>(quad_model(), "") else {
         return;
     };
-    let demo = run.run.exercise_mut();
+    let demo = run.exercise_mut();
     quad_scene(demo);
     demo.light.diffuse *= 2.0;
     // Nearer the quad and to one side: n·l from about 0.3 to 1, so the red sum exceeds 1 on part
@@ -706,7 +703,7 @@ pub fn assert_tone_maps_of_an_overflowing_sum<M: Method>() {
     assert_eq!(run.gl_errors(), 0);
 }
 
-/// The colour of face `id` (figure 8.1), as lighting.frag's face_color computes it from the
+/// The colour of face `id` (figure 8.1), as lighting.glsl's face_color computes it from the
 /// primitive's number: Knuth's multiplicative hash h = (id + 1)·2654435761 mod 2^32, red from
 /// bits 8..16, green 16..24, blue 24..32.
 pub fn face_colour(id: u32) -> [u8; 4] {
@@ -787,7 +784,7 @@ pub fn assert_z_buffer_keeps_the_nearest_quad<M: Method>() {
     let Some(mut run) = run_on::<ShadingDemo<M>>(two_quads_model(), "") else {
         return;
     };
-    quad_scene(run.run.exercise_mut());
+    quad_scene(run.exercise_mut());
     run.script("frames 1");
     let demo = run.exercise();
     assert!(demo.z_buffer);
@@ -825,7 +822,7 @@ pub fn assert_culling_hides_a_quad_seen_from_behind<M: Method>() {
     let Some(mut run) = run_on::<ShadingDemo<M>>(quad_model(), "") else {
         return;
     };
-    let demo = run.run.exercise_mut();
+    let demo = run.exercise_mut();
     quad_scene(demo);
     demo.camera = Camera::looking_at(Vec3::new(0.0, 0.0, -2.5), Vec3::ZERO, Vec3::Y);
     // On the quad's front side, its marker out of the eye's view.
@@ -871,7 +868,7 @@ pub fn assert_key_n_recomputes_the_normals<M: Method>() {
     let Some(mut run) = run_on::<ShadingDemo<M>>(wrong_normal_quad_model(), "") else {
         return;
     };
-    quad_scene(run.run.exercise_mut());
+    quad_scene(run.exercise_mut());
     run.script("frames 1");
     let demo = run.exercise();
     assert!(!demo.recomputed_normals());
@@ -913,8 +910,7 @@ pub fn assert_cube_matches_cpu<M: Method>() -> usize {
     };
     assert!(run.exercise().show_cube && run.exercise().shown_mesh().computed_normals());
     // The light (and its marker) behind this eye.
-    run.run.exercise_mut().camera =
-        Camera::looking_at(Vec3::new(-2.5, 2.0, 3.5), Vec3::ZERO, Vec3::Y);
+    run.exercise_mut().camera = Camera::looking_at(Vec3::new(-2.5, 2.0, 3.5), Vec3::ZERO, Vec3::Y);
     run.script("frames 1");
     let background = rgb8(crate::demo::CLEAR);
     let off_cube = (0..SIZE.1)

@@ -6,7 +6,7 @@ use std::marker::PhantomData;
 
 use anyhow::Context as _;
 use irg_core::app::{join_controls, on_off, Control, Ctx, Exercise, Input, Key};
-use irg_core::gl::Shader;
+use irg_core::gl::{Shader, ShaderSource};
 use irg_core::glam::{Mat4, Vec3};
 use irg_core::glow::{self, HasContext};
 use irg_core::scene::{
@@ -29,8 +29,9 @@ pub enum Evaluation {
 pub trait Method: 'static {
     /// Window title of the binary.
     const TITLE: &'static str;
-    /// Shader files under `shaders/` (stage by extension; the Phong model is its own object).
-    const SHADERS: &'static [&'static str];
+    /// Shader files under `shaders/`: the method's own, whose extensions name their stages, and
+    /// the shared Phong model [`LIGHTING`](crate::LIGHTING) in the stage that lights.
+    const SHADERS: &'static [ShaderSource<'static>];
     /// Where the model is evaluated.
     const EVALUATION: Evaluation;
 }
@@ -289,7 +290,7 @@ fn add_model(
 
 /// A small cross of three lines, drawn at each light's position.
 fn light_marker(ctx: &Ctx) -> anyhow::Result<Lines> {
-    let mut lines = Lines::new(ctx.gl_rc()).map_err(anyhow::Error::msg)?;
+    let mut lines = Lines::new(ctx.gl_rc())?;
     let s = 0.08;
     lines.set(
         &[
@@ -342,21 +343,21 @@ impl<M: Method> Exercise for ShadingDemo<M> {
     }
 
     fn input(&mut self, ctx: &mut Ctx, event: &Input) {
-        if self.controls.input(ctx, event, &mut self.camera.transform) {
+        if ctx.steer(&mut self.controls, event, &mut self.camera.transform) {
             return;
         }
         if let Input::KeyPress(key) = event {
             if self.key(*key) {
-                println!("{}", self.status());
+                ctx.say(self.status());
             }
         }
     }
 
     fn update(&mut self, ctx: &mut Ctx, dt: f32) {
-        let moved_camera = self.controls.update(ctx, dt, &mut self.camera.transform);
-        let axis = |plus: Key, minus: Key| {
-            ctx.is_key_down(plus) as i32 as f32 - ctx.is_key_down(minus) as i32 as f32
-        };
+        let moved_camera = self
+            .controls
+            .update(ctx.keys(), dt, &mut self.camera.transform);
+        let axis = |plus, minus| ctx.keys().axis(plus, minus);
         let vertical = axis(Key::Up, Key::Down);
         let delta = if ctx.is_key_down(Key::Shift) {
             Vec3::new(axis(Key::Right, Key::Left), 0.0, -vertical)

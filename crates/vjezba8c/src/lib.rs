@@ -1,27 +1,37 @@
 //! Lab 8c: Phong shading. The Phong model is evaluated per fragment with the normal interpolated
-//! from the vertices (figure 8.6c): shaders/vjezba8c/phong.vert, phong.frag, lighting.frag.
+//! from the vertices (figure 8.6c): shaders/vjezba8c/phong.vert, phong.frag, and the Phong model
+//! in lighting.glsl linked into the fragment stage.
 //!
 //! This crate also holds what the three binaries of lab 8 share: [`ShadingDemo`] (scene, camera,
 //! lights, keys) is generic over a [`Method`]; vjezba8a and vjezba8b depend on this crate by path
-//! and only name their shaders. [`checks`] are the headless checks all three run.
+//! and only name their shaders; the Phong model itself is one file, [`LIGHTING`], that each links
+//! into the stage that lights. [`checks`] are the headless checks all three run.
 
 pub mod checks;
 mod demo;
+
+use irg_core::gl::{ShaderSource, ShaderStage};
 
 pub use demo::{
     coloured_lights, default_camera, white_light, Evaluation, Method, ShadingDemo, CLEAR, CONTROLS,
     CUBE_MODEL, DEFAULT_MODEL, LIGHT_SPEED, ROUGHNESS_STEP,
 };
 
+/// The Phong model of lab 8 in GLSL, `shade(point, normal)` and `face_color(id)`, shared by the
+/// three programs. Its extension names no stage: each program links it into the stage that lights,
+/// e.g. `ShaderStage::Fragment.file(LIGHTING)`.
+pub const LIGHTING: &str = "vjezba8c/lighting.glsl";
+
 /// Phong shading: per-fragment lighting with interpolated normals.
 pub struct PhongShading;
 
 impl Method for PhongShading {
     const TITLE: &'static str = "vjezba8c: Phong shading";
-    const SHADERS: &'static [&'static str] = &[
-        "vjezba8c/phong.vert",
-        "vjezba8c/phong.frag",
-        "vjezba8c/lighting.frag",
+    const SHADERS: &'static [ShaderSource<'static>] = &[
+        ShaderSource::file("vjezba8c/phong.vert"),
+        ShaderSource::file("vjezba8c/phong.frag"),
+        // Per fragment: the Phong model in the fragment stage.
+        ShaderStage::Fragment.file(LIGHTING),
     ];
     const EVALUATION: Evaluation = Evaluation::PerFragment;
 }

@@ -81,6 +81,29 @@ fn keys_switch_what_controls_says() {
     assert_eq!(run.gl_errors(), 0);
 }
 
+/// Each key of CONTROLS prints the whole status line once, as it is after the key.
+#[test]
+fn each_key_prints_the_status_line() {
+    let Some(mut run) = testing::run::<Vjezba8c>(Some(checks::SIZE), "key z") else {
+        return;
+    };
+    assert_eq!(run.console(), [run.exercise().status()]);
+    assert!(
+        run.console()[0].starts_with("z-buffer off, culling on"),
+        "{:?}",
+        run.console()
+    );
+    run.script("key z; key t");
+    assert_eq!(run.console().len(), 3);
+    assert!(
+        run.console()[1].starts_with("z-buffer on,"),
+        "{:?}",
+        run.console()
+    );
+    assert_eq!(run.console()[2], run.exercise().status());
+    assert!(run.console()[2].contains("toon on"), "{:?}", run.console());
+}
+
 #[test]
 fn key_n_recomputes_normals_and_changes_the_picture() {
     let Some(mut run) = testing::run::<Vjezba8c>(Some(checks::SIZE), "") else {
@@ -136,28 +159,6 @@ fn golden_extras_three_lights_toon_and_rough() {
         return;
     };
     assert_golden("vjezba8c-toon", &run.image, Tolerance::default());
-}
-
-#[test]
-fn the_three_copies_of_the_glsl_phong_model_are_identical() {
-    let assets = irg_core::assets::Assets::locate().expect("assets");
-    let body = |f: &str| {
-        let text = std::fs::read_to_string(assets.shader(f).expect("shader")).expect("readable");
-        text.split_once('\n')
-            .map(|(_, rest)| rest.to_string())
-            .unwrap_or_default()
-    };
-    let c = body("vjezba8c/lighting.frag");
-    assert_eq!(
-        body("vjezba8b/lighting.vert"),
-        c,
-        "vjezba8b/lighting.vert drifted from vjezba8c/lighting.frag"
-    );
-    assert_eq!(
-        body("vjezba8a/lighting.geom"),
-        c,
-        "vjezba8a/lighting.geom drifted from vjezba8c/lighting.frag"
-    );
 }
 
 /// `cargo xtask bench`, or `cargo test --release -p vjezba8c --test headless -- --ignored

@@ -239,7 +239,7 @@ impl Exercise for Vjezba9 {
     }
 
     fn input(&mut self, ctx: &mut Ctx, event: &Input) {
-        if self.controls.input(ctx, event, &mut self.camera.transform) {
+        if ctx.steer(&mut self.controls, event, &mut self.camera.transform) {
             return;
         }
         let Input::KeyPress(key) = event else { return };
@@ -256,9 +256,10 @@ impl Exercise for Vjezba9 {
     }
 
     fn update(&mut self, ctx: &mut Ctx, dt: f32) {
-        let moved = self.controls.update(ctx, dt, &mut self.camera.transform);
-        let turn =
-            ctx.is_key_down(Key::Right) as i32 as f32 - ctx.is_key_down(Key::Left) as i32 as f32;
+        let moved = self
+            .controls
+            .update(ctx.keys(), dt, &mut self.camera.transform);
+        let turn = ctx.keys().axis(Key::Right, Key::Left);
         if turn != 0.0 {
             self.head.rotate(Vec3::Y, turn * TURN_SPEED * dt);
         }

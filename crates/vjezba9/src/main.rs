@@ -1,3 +1,4 @@
+//! Runs `Vjezba9` in a window or headless; the lab is in lib.rs, where the tests drive it.
 fn main() -> std::process::ExitCode {
     irg_core::run::<vjezba9::Vjezba9>()
 }

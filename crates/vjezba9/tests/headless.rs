@@ -106,7 +106,7 @@ fn every_map_changes_the_picture() {
 fn side_by_side_halves_equal_separate_renders_without_and_with_the_maps() {
     let alone = |maps: Maps| {
         let mut run = testing::run::<Vjezba9>(Some(SIZE), "")?;
-        run.run.exercise_mut().maps = maps;
+        run.exercise_mut().maps = maps;
         run.script("");
         assert_eq!(run.gl_errors(), 0);
         Some(run.image.clone())
@@ -145,7 +145,7 @@ fn arrows_turn_the_head_about_y_at_turn_speed() {
     let Some(mut by_hand) = testing::run::<Vjezba9>(Some(SIZE), "") else {
         return;
     };
-    by_hand.run.exercise_mut().head.orientation = Quat::from_rotation_y(angle);
+    by_hand.exercise_mut().head.orientation = Quat::from_rotation_y(angle);
     by_hand.script("");
     let turned_by_hand = by_hand.image.clone();
     drop(by_hand);

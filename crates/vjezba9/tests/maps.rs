@@ -16,25 +16,20 @@ use vjezba9::{Maps, Vjezba9};
 
 const SIZE: (u32, u32) = (240, 240);
 
-/// A folder of the test's own files, removed when dropped.
-struct Scratch(PathBuf);
+/// A folder of the test's own files, removed when dropped (also when the test panics).
+struct Scratch(tempfile::TempDir);
 
 impl Scratch {
     fn new(name: &str) -> Scratch {
-        let dir = std::env::temp_dir().join(format!("irg-vjezba9-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = tempfile::Builder::new()
+            .prefix(&format!("irg-vjezba9-{name}-"))
+            .tempdir()
+            .unwrap();
         Scratch(dir)
     }
 
     fn path(&self, file: &str) -> PathBuf {
-        self.0.join(file)
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
+        self.0.path().join(file)
     }
 }
 
@@ -108,7 +103,7 @@ fn on_quad(camera: &Camera, px: u32, py: u32) -> Option<Vec3> {
 
 fn run_quad(model: PathBuf, maps: Maps, light: Light) -> Option<TestRun<Vjezba9>> {
     let mut run = testing::run_with_model::<Vjezba9>(Some(SIZE), Some(model), "")?;
-    let ex = run.run.exercise_mut();
+    let ex = run.exercise_mut();
     ex.maps = maps;
     ex.light = light;
     ex.head = Transform::default();
@@ -328,7 +323,7 @@ fn parallax_shifts_the_texture_by_the_view_direction() {
         ) else {
             return;
         };
-        run.run.exercise_mut().parallax_scale = scale;
+        run.exercise_mut().parallax_scale = scale;
         run.script("");
         let camera = run.exercise().camera;
         let eye = camera.transform.position;

@@ -49,12 +49,12 @@ mod tests {
 
     #[test]
     fn generation_is_deterministic_and_small() {
-        let base = std::env::temp_dir().join(format!("irg-gen-{}", std::process::id()));
-        let (a, b) = (base.join("a"), base.join("b"));
+        let base = tempfile::tempdir().unwrap();
+        let (a, b) = (base.path().join("a"), base.path().join("b"));
         super::run(&a).unwrap();
         super::run(&b).unwrap();
         let (fa, fb) = (files(&a), files(&b));
-        let _ = std::fs::remove_dir_all(&base);
+        drop(base);
         assert!(fa.len() >= 20, "{:?}", fa.keys().collect::<Vec<_>>());
         assert_eq!(fa.keys().collect::<Vec<_>>(), fb.keys().collect::<Vec<_>>());
         for (path, bytes) in &fa {

@@ -1,4 +1,4 @@
-//! The command line every binary shares (DESIGN.md §4).
+//! The command line every binary shares (README.md, "One command line for every program").
 
 use std::path::PathBuf;
 
@@ -16,16 +16,16 @@ pub struct Args {
     /// Render into an offscreen framebuffer (EGL); no display needed.
     #[arg(long)]
     pub headless: bool,
-    /// Drawable size in physical pixels, e.g. 900x600 (default: the exercise's own).
+    /// Window size in logical pixels (headless: the picture's pixels), e.g. 900x600 (default: the exercise's own).
     #[arg(long, value_parser = parse_size, value_name = "WxH")]
     pub size: Option<(u32, u32)>,
-    /// Frames to draw after the input script, then exit (headless default: 1; windowed: run until closed).
+    /// Frames to draw after the input script, then exit (default 1 headless or with --screenshot; otherwise a window runs until closed).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
     pub frames: Option<u32>,
     /// Input script (`click X Y; key a; frames 10; ...`) or @FILE to read it from a file.
     #[arg(long, value_name = "SCRIPT|@FILE")]
     pub input: Option<String>,
-    /// Write a PNG of the last frame here.
+    /// Write a PNG of the last frame here, then exit.
     #[arg(long, value_name = "PATH")]
     pub screenshot: Option<PathBuf>,
 }

@@ -1,3 +1,4 @@
+//! The frame-rate counter behind the FPS in the window title.
 use std::time::{Duration, Instant};
 
 /// Measures frames per second and frame time, reporting once per second (for the window title).

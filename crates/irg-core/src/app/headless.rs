@@ -4,7 +4,6 @@
 use std::path::Path;
 use std::rc::Rc;
 
-use anyhow::Context as _;
 use glutin::api::egl::context::PossiblyCurrentContext;
 use glutin::api::egl::{device::Device, display::Display};
 use glutin::config::{Api, ConfigSurfaceTypes, ConfigTemplateBuilder};
@@ -12,11 +11,12 @@ use glutin::context::{ContextApi, ContextAttributesBuilder, GlProfile, Version};
 use glutin::display::GlDisplay;
 
 use super::ctx::Ctx;
-use super::input::Input;
+use super::player::{deliver, draw_frame, render_still, Next, Player, Stage, StageView};
 use super::script::Step;
-use super::{save_png, Exercise, RunOptions, StartError};
+use super::{Exercise, RunOptions, StartError};
 use crate::assets::Assets;
-use crate::gl::{read_pixels_rgba, GlErrorCounter, GlInfo, OffscreenTarget};
+use crate::gl::{read_pixels_rgba, GlError, GlErrorCounter, GlInfo, OffscreenTarget, Screen};
+use crate::input::Input;
 
 /// The fixed time step of headless runs, so animations and camera flights are reproducible.
 pub const HEADLESS_DT: f32 = 1.0 / 60.0;
@@ -37,13 +37,26 @@ fn no_egl(what: &str, detail: impl std::fmt::Display) -> StartError {
     }
 }
 
+/// Why one EGL device gave no usable context.
+#[derive(Debug, thiserror::Error)]
+enum DeviceError {
+    #[error("no EGL device found")]
+    NoDevice,
+    #[error(transparent)]
+    Egl(#[from] glutin::error::Error),
+    #[error("no OpenGL config on this EGL device")]
+    NoConfig,
+    #[error("the device offers OpenGL {} ({}), 3.3 is needed", .0.version, .0.renderer)]
+    TooOld(GlInfo),
+}
+
 impl HeadlessGl {
     /// Creates the context on the first EGL device that gives OpenGL 3.3 core.
     pub fn new() -> Result<Self, StartError> {
         let devices: Vec<Device> = Device::query_devices()
             .map_err(|e| no_egl("no EGL device could be listed", e))?
             .collect();
-        let mut last_error = String::from("no EGL device found");
+        let mut last_error = DeviceError::NoDevice;
         for device in &devices {
             match Self::on_device(device) {
                 Ok(gl) => return Ok(gl),
@@ -59,37 +72,31 @@ impl HeadlessGl {
         ))
     }
 
-    fn on_device(device: &Device) -> Result<Self, String> {
+    fn on_device(device: &Device) -> Result<Self, DeviceError> {
         // SAFETY: no native display is passed, which `with_device` allows.
-        let display = unsafe { Display::with_device(device, None) }.map_err(|e| e.to_string())?;
+        let display = unsafe { Display::with_device(device, None) }?;
         let template = ConfigTemplateBuilder::new()
             .with_api(Api::OPENGL)
             .with_surface_type(ConfigSurfaceTypes::empty())
             .build();
         // SAFETY: the template is valid for this display.
-        let config = unsafe { display.find_configs(template) }
-            .map_err(|e| e.to_string())?
+        let config = unsafe { display.find_configs(template) }?
             .next()
-            .ok_or("no OpenGL config on this EGL device")?;
+            .ok_or(DeviceError::NoConfig)?;
         let attributes = ContextAttributesBuilder::new()
             .with_profile(GlProfile::Core)
             .with_context_api(ContextApi::OpenGl(Some(Version::new(3, 3))))
             .with_debug(true)
             .build(None);
         // SAFETY: the config belongs to the display.
-        let context = unsafe { display.create_context(&config, &attributes) }
-            .map_err(|e| e.to_string())?
-            .make_current_surfaceless()
-            .map_err(|e| e.to_string())?;
+        let context =
+            unsafe { display.create_context(&config, &attributes) }?.make_current_surfaceless()?;
         // SAFETY: the context is current on this thread; symbols come from its own display.
         let gl =
             unsafe { glow::Context::from_loader_function_cstr(|s| display.get_proc_address(s)) };
         let info = GlInfo::query(&gl);
         if !info.meets_requirement() {
-            return Err(format!(
-                "the device offers OpenGL {} ({}), 3.3 is needed",
-                info.version, info.renderer
-            ));
+            return Err(DeviceError::TooOld(info));
         }
         log::info!("OpenGL {} on {}", info.version, info.renderer);
         Ok(HeadlessGl {
@@ -131,21 +138,17 @@ impl<E: Exercise> HeadlessRun<E> {
         let errors = GlErrorCounter::default();
         errors.install(&mut gl);
         let gl = Rc::new(gl);
-        let target = OffscreenTarget::new(&gl, size).map_err(|e| {
-            // OpenGL works; the size does not (larger than the driver's limit, or no memory).
-            StartError::Exercise(anyhow::anyhow!(
-                "cannot make an offscreen framebuffer of {}x{}: {e}",
-                size.0,
-                size.1
-            ))
+        let target = OffscreenTarget::new(&gl, size).map_err(|source| StartError::Size {
+            width: size.0,
+            height: size.1,
+            source,
         })?;
         let assets = Assets::locate().map_err(|e| StartError::Exercise(e.into()))?;
         let mut ctx = Ctx::new(
             Rc::clone(&gl),
             assets,
             model.map(Path::to_path_buf),
-            size,
-            Some(target.framebuffer()),
+            Screen::new(Some(target.framebuffer()), size),
             errors,
         );
         ctx.begin_frame();
@@ -178,6 +181,20 @@ impl<E: Exercise> HeadlessRun<E> {
         &self.ctx
     }
 
+    /// The exercise and the context together, for a test that calls an exercise's method taking
+    /// `&mut Ctx`.
+    pub fn exercise_and_ctx(&mut self) -> (&mut E, &mut Ctx) {
+        (
+            self.exercise.as_mut().expect("exercise exists until drop"),
+            &mut self.ctx,
+        )
+    }
+
+    /// The runtime context, mutably (tests reload shaders through it).
+    pub fn ctx_mut(&mut self) -> &mut Ctx {
+        &mut self.ctx
+    }
+
     /// Frames rendered so far.
     pub fn frames(&self) -> u64 {
         self.frames
@@ -185,9 +202,8 @@ impl<E: Exercise> HeadlessRun<E> {
 
     /// Delivers one input event.
     pub fn send(&mut self, event: &Input) {
-        self.ctx.track(event);
         if let Some(ex) = self.exercise.as_mut() {
-            ex.input(&mut self.ctx, event);
+            deliver(ex, &mut self.ctx, event);
         }
     }
 
@@ -195,16 +211,13 @@ impl<E: Exercise> HeadlessRun<E> {
     pub fn frame(&mut self) {
         self.ctx.advance_time(HEADLESS_DT);
         if let Some(ex) = self.exercise.as_mut() {
-            ex.update(&mut self.ctx, HEADLESS_DT);
-            self.ctx.begin_frame();
-            ex.render(&mut self.ctx);
+            draw_frame(ex, &mut self.ctx, HEADLESS_DT);
         }
-        self.ctx.poll_errors();
         self.frames += 1;
     }
 
     /// Changes the drawable size, as a window resize would.
-    pub fn resize(&mut self, width: u32, height: u32) -> Result<(), String> {
+    pub fn resize(&mut self, width: u32, height: u32) -> Result<(), GlError> {
         if let Some(t) = self.target.as_mut() {
             t.resize(&self.gl_holder, (width, height))?;
         }
@@ -226,28 +239,45 @@ impl<E: Exercise> HeadlessRun<E> {
         read_pixels_rgba(&self.gl_holder, self.ctx.size())
     }
 
-    /// Applies one script step (a `screenshot` step writes its file).
-    pub fn apply(&mut self, step: &Step) -> anyhow::Result<()> {
-        match step {
-            Step::Event(e) => self.send(e),
-            Step::Frames(n) => {
-                for _ in 0..*n {
-                    if self.ctx.quit_requested {
-                        break;
-                    }
-                    self.frame();
-                }
-            }
-            Step::Resize(w, h) => self.resize(*w, *h).map_err(anyhow::Error::msg)?,
-            Step::Screenshot(p) => {
-                if self.frames == 0 {
-                    self.frame();
-                }
-                save_png(&self.screenshot(), p)?;
-                println!("screenshot: {}", p.display());
-            }
+    /// Plays script steps as a window would, with the same script player: events, `frames N`,
+    /// resizes, and `screenshot` steps, which write the exercise as it is after the steps before
+    /// them.
+    pub fn play(&mut self, steps: &[Step]) -> anyhow::Result<()> {
+        let mut player = Player::new(steps.to_vec(), Some(0), None);
+        if self.frames > 0 {
+            player.already_drawn();
+        }
+        while player.next(self)? == Next::Frame {
+            self.frame();
+            player.drawn();
         }
         Ok(())
+    }
+
+    /// Plays one script step ([`play`](Self::play)).
+    pub fn apply(&mut self, step: &Step) -> anyhow::Result<()> {
+        self.play(std::slice::from_ref(step))
+    }
+}
+
+impl<E: Exercise> Stage for HeadlessRun<E> {
+    fn view(&self) -> StageView {
+        self.ctx.stage_view()
+    }
+
+    fn send(&mut self, event: &Input) {
+        HeadlessRun::send(self, event);
+    }
+
+    fn request_size(&mut self, (width, height): (u32, u32)) -> anyhow::Result<()> {
+        Ok(self.resize(width, height)?)
+    }
+
+    fn still(&mut self) -> image::RgbaImage {
+        match self.exercise.as_mut() {
+            Some(ex) => render_still(ex, &mut self.ctx),
+            None => self.screenshot(),
+        }
     }
 }
 
@@ -261,24 +291,14 @@ impl<E: Exercise> Drop for HeadlessRun<E> {
     }
 }
 
-/// `--headless`: run the script, then `frames` frames (default 1), then write the screenshot.
+/// `--headless`: the script, then `--frames` frames (default 1), then the screenshot, all by the
+/// same [`Player`] as a window.
 pub(crate) fn run_to_end<E: Exercise>(options: RunOptions) -> anyhow::Result<()> {
     let mut run = HeadlessRun::<E>::new(options.size, options.model.as_deref())?;
-    for step in &options.steps {
-        run.apply(step)?;
-        if run.ctx.quit_requested {
-            break;
-        }
-    }
-    for _ in 0..options.frames.unwrap_or(1) {
-        if run.ctx.quit_requested {
-            break;
-        }
+    let mut player = Player::for_run(&options, true);
+    while player.next(&mut run)? == Next::Frame {
         run.frame();
-    }
-    if let Some(path) = &options.screenshot {
-        save_png(&run.screenshot(), path).context("--screenshot")?;
-        println!("screenshot: {}", path.display());
+        player.drawn();
     }
     let errors = run.ctx.errors().count();
     if errors > 0 {

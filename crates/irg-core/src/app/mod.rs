@@ -8,9 +8,9 @@ mod cli;
 mod ctx;
 mod fps;
 pub(crate) mod headless;
-mod input;
+mod player;
 mod script;
-mod windowed;
+mod window;
 
 use std::process::ExitCode;
 
@@ -18,46 +18,9 @@ pub use cli::{parse_size, Args};
 pub use ctx::Ctx;
 pub use fps::FpsCounter;
 pub use headless::{HeadlessRun, HEADLESS_DT};
-pub use input::{Input, Key, MouseButton};
+// The input vocabulary lives in its own leaf module; exercises keep naming it through `app`.
+pub use crate::input::{join_controls, Control, HeldKeys, Input, Key, MouseButton};
 pub use script::{parse_script, ScriptError, Step};
-
-/// One line of an exercise's controls, as F1 and `--help` print them.
-#[derive(Debug, Clone, Copy)]
-pub struct Control {
-    /// The key or mouse action, e.g. "T" or "right click".
-    pub keys: &'static str,
-    /// What it does.
-    pub action: &'static str,
-}
-
-/// Joins lists of controls into one array at compile time, so an exercise's `CONTROLS` can start
-/// with shared lines (for example [`crate::scene::FpsControls::HELP`]) without copying them:
-/// `const CONTROLS: [Control; N] = join_controls(&[FpsControls::HELP, OWN]);`
-pub const fn join_controls<const N: usize>(parts: &[&[Control]]) -> [Control; N] {
-    let mut out = [Control {
-        keys: "",
-        action: "",
-    }; N];
-    let (mut i, mut k) = (0, 0);
-    while i < parts.len() {
-        let mut j = 0;
-        while j < parts[i].len() {
-            assert!(
-                k < N,
-                "join_controls: N is smaller than the number of controls"
-            );
-            out[k] = parts[i][j];
-            k += 1;
-            j += 1;
-        }
-        i += 1;
-    }
-    assert!(
-        k == N,
-        "join_controls: N must be the total number of controls"
-    );
-    out
-}
 
 /// Flips a switch of an exercise (an extra task on a key) and returns its new value.
 pub fn toggle(flag: &mut bool) -> bool {
@@ -134,6 +97,16 @@ pub enum StartError {
         /// What to check.
         how: &'static str,
     },
+    /// OpenGL works, but not at this size: larger than the driver's limit, or no memory for it.
+    #[error("cannot make an offscreen framebuffer of {width}x{height}: {source}")]
+    Size {
+        /// Asked width in pixels.
+        width: u32,
+        /// Asked height in pixels.
+        height: u32,
+        /// What GL said.
+        source: crate::gl::GlError,
+    },
     /// The exercise's own set-up failed (missing shader or model, ...).
     #[error("{0:#}")]
     Exercise(anyhow::Error),
@@ -189,7 +162,7 @@ pub fn run<E: Exercise>() -> ExitCode {
     let result = if args.headless {
         headless::run_to_end::<E>(options)
     } else {
-        windowed::run::<E>(options, started)
+        window::run::<E>(options, started)
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

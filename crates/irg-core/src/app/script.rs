@@ -1,9 +1,9 @@
-//! The input-script grammar of DESIGN.md §4: commands separated by `;` or newlines, applied in order
-//! before the frames that follow them.
+//! The input-script grammar of `--input` (README.md, "One command line for every program"):
+//! commands separated by `;` or newlines, applied in order before the frames that follow them.
 
 use std::path::PathBuf;
 
-use super::input::{Input, Key, MouseButton};
+use crate::input::{Input, Key, MouseButton};
 
 /// One step of a script.
 #[derive(Debug, Clone, PartialEq)]

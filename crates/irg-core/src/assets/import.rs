@@ -521,34 +521,31 @@ pub fn resolve_texture_path(model_dir: &Path, raw: &str) -> PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::sync::atomic::{AtomicUsize, Ordering};
 
-    /// A fresh folder per test so parallel tests never share files.
-    struct TempDir(PathBuf);
+    /// A fresh folder per test so parallel tests never share files; removed when dropped, also
+    /// when the test panics.
+    struct TempDir(tempfile::TempDir);
 
     impl TempDir {
         fn new(tag: &str) -> Self {
-            static COUNTER: AtomicUsize = AtomicUsize::new(0);
-            let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-            let dir =
-                std::env::temp_dir().join(format!("irg-import-{}-{tag}-{n}", std::process::id()));
-            std::fs::create_dir_all(&dir).unwrap();
+            let dir = tempfile::Builder::new()
+                .prefix(&format!("irg-import-{tag}-"))
+                .tempdir()
+                .unwrap();
             Self(dir)
         }
 
+        fn path(&self) -> &Path {
+            self.0.path()
+        }
+
         fn write(&self, name: &str, text: &str) -> PathBuf {
-            let path = self.0.join(name);
+            let path = self.path().join(name);
             if let Some(parent) = path.parent() {
                 std::fs::create_dir_all(parent).unwrap();
             }
             std::fs::write(&path, text).unwrap();
             path
-        }
-    }
-
-    impl Drop for TempDir {
-        fn drop(&mut self) {
-            let _ = std::fs::remove_dir_all(&self.0);
         }
     }
 
@@ -631,7 +628,7 @@ mod tests {
         assert_eq!(body.diffuse, Vec3::new(0.5882, 0.4039, 0.1451));
         assert_eq!(body.specular, Vec3::splat(0.2));
         assert_eq!(body.emissive, Vec3::ZERO);
-        let tex = dir.0.join("textures");
+        let tex = dir.path().join("textures");
         assert_eq!(
             body.texture(TextureKind::Diffuse),
             Some(tex.join("_Diffuse.png").as_path())
@@ -654,7 +651,7 @@ mod tests {
         );
         assert_eq!(
             body.texture(TextureKind::Specular),
-            Some(dir.0.join("spec.png").as_path())
+            Some(dir.path().join("spec.png").as_path())
         );
         assert_eq!(body.texture(TextureKind::Opacity), None);
         assert_eq!(model.warnings.len(), 1, "{:?}", model.warnings);
@@ -700,7 +697,7 @@ mod tests {
         assert_eq!(mat.diffuse, Vec3::X);
         assert!(mat.textures.is_empty());
         assert_eq!(model.warnings.len(), 1);
-        let expected = dir.0.join("textures").join("nope.png");
+        let expected = dir.path().join("textures").join("nope.png");
         assert!(
             model.warnings[0].contains(&expected.display().to_string()),
             "{}",
@@ -724,7 +721,7 @@ mod tests {
     #[test]
     fn folder_is_unreadable() {
         let dir = TempDir::new("folder");
-        let err = load_model(&dir.0).unwrap_err();
+        let err = load_model(dir.path()).unwrap_err();
         assert!(matches!(err, ImportError::Unreadable { .. }), "{err:?}");
     }
 
@@ -841,15 +838,15 @@ mod tests {
     #[test]
     fn foreign_absolute_paths_fall_back_to_the_model_folder() {
         let dir = TempDir::new("foreign");
-        std::fs::create_dir_all(dir.0.join("textures")).unwrap();
-        std::fs::write(dir.0.join("textures/skin.png"), b"x").unwrap();
-        std::fs::write(dir.0.join("eye.png"), b"x").unwrap();
-        let r = resolve_texture_path(&dir.0, r"C:\Users\author\maps\skin.png");
-        assert_eq!(r, dir.0.join("textures/skin.png"));
-        let r = resolve_texture_path(&dir.0, "/home/author/eye.png");
-        assert_eq!(r, dir.0.join("eye.png"));
+        std::fs::create_dir_all(dir.path().join("textures")).unwrap();
+        std::fs::write(dir.path().join("textures/skin.png"), b"x").unwrap();
+        std::fs::write(dir.path().join("eye.png"), b"x").unwrap();
+        let r = resolve_texture_path(dir.path(), r"C:\Users\author\maps\skin.png");
+        assert_eq!(r, dir.path().join("textures/skin.png"));
+        let r = resolve_texture_path(dir.path(), "/home/author/eye.png");
+        assert_eq!(r, dir.path().join("eye.png"));
         // Nothing anywhere: the path as written, so the warning names it.
-        let r = resolve_texture_path(&dir.0, "maps/none.png");
-        assert_eq!(r, dir.0.join("maps/none.png"));
+        let r = resolve_texture_path(dir.path(), "maps/none.png");
+        assert_eq!(r, dir.path().join("maps/none.png"));
     }
 }

@@ -1,3 +1,4 @@
+//! Where `shaders/` and `resources/` are found, so no run depends on the working directory.
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
@@ -35,7 +36,7 @@ fn list(paths: &[PathBuf]) -> String {
 
 /// Finds `shaders/` and `resources/` without ever depending on the working directory alone.
 ///
-/// The order (DESIGN.md §5): `IRG_ASSETS`; the folder beside the executable (what `cargo xtask dist`
+/// The order: `IRG_ASSETS`; the folder beside the executable (what `cargo xtask dist`
 /// lays out: the template's post-build copy); the workspace root known at compile time. Running from
 /// the workspace therefore always sees the edited shaders, never a stale copy.
 #[derive(Debug, Clone)]
@@ -105,7 +106,7 @@ impl Assets {
             .find(|d| d.is_dir())
     }
 
-    /// Path of a shader file, e.g. `shader("vjezba3/triangle.vert")`.
+    /// Path of a shader file, e.g. `shader("vjezba3/triangles.vert")`.
     pub fn shader(&self, name: &str) -> Result<PathBuf, AssetError> {
         self.find("shaders", "shader", name)
     }
@@ -141,6 +142,13 @@ impl Assets {
     }
 }
 
+/// Whether two paths name the same file: equal as written, or equal once both are made canonical
+/// (a path spelled with `..` or a leading `./`, as file watchers may report it, or a symlink).
+/// Paths that do not exist compare as written.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    a == b || matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
+}
+
 /// The workspace root as seen when irg-core was compiled: `crates/irg-core/../..`, with the `..`
 /// resolved so that paths printed from it read naturally.
 pub fn workspace_root() -> PathBuf {
@@ -154,39 +162,50 @@ pub fn workspace_root() -> PathBuf {
 mod tests {
     use super::*;
 
-    fn temp_root(name: &str, with: &[&str]) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("irg-assets-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
+    /// A fresh temporary folder (removed when the returned value is dropped, also on panic)
+    /// holding the folders `with`.
+    fn temp_root(name: &str, with: &[&str]) -> tempfile::TempDir {
+        let dir = tempfile::Builder::new()
+            .prefix(&format!("irg-assets-{name}-"))
+            .tempdir()
+            .unwrap();
         for w in with {
-            std::fs::create_dir_all(dir.join(w)).unwrap();
+            std::fs::create_dir_all(dir.path().join(w)).unwrap();
         }
         dir
     }
 
     #[test]
     fn environment_variable_comes_first() {
-        let env = temp_root("env", &["shaders"]);
+        let env_dir = temp_root("env", &["shaders"]);
+        let env = env_dir.path();
         std::fs::write(env.join("shaders/a.vert"), "x").unwrap();
-        let exe = temp_root("env-exe", &["shaders"]);
+        let exe_dir = temp_root("env-exe", &["shaders"]);
+        let exe = exe_dir.path();
         std::fs::write(exe.join("shaders/a.vert"), "y").unwrap();
-        let a =
-            Assets::locate_from(Some(env.clone().into()), Some(&exe), &workspace_root()).unwrap();
+        let a = Assets::locate_from(
+            Some(env.as_os_str().to_owned()),
+            Some(exe),
+            &workspace_root(),
+        )
+        .unwrap();
         assert_eq!(a.shader("a.vert").unwrap(), env.join("shaders/a.vert"));
     }
 
     #[test]
     fn folder_beside_the_executable_comes_before_the_workspace() {
-        let exe = temp_root("exe", &["shaders", "resources"]);
+        let exe_dir = temp_root("exe", &["shaders", "resources"]);
+        let exe = exe_dir.path();
         std::fs::write(exe.join("resources/k.obj"), "v 0 0 0").unwrap();
-        let a = Assets::locate_from(None, Some(&exe), &workspace_root()).unwrap();
-        assert_eq!(a.root(), exe.as_path());
+        let a = Assets::locate_from(None, Some(exe), &workspace_root()).unwrap();
+        assert_eq!(a.root(), exe);
         assert_eq!(a.resource("k.obj").unwrap(), exe.join("resources/k.obj"));
     }
 
     #[test]
     fn workspace_root_is_the_fallback() {
         let empty = temp_root("empty", &[]);
-        let a = Assets::locate_from(None, Some(&empty), &workspace_root()).unwrap();
+        let a = Assets::locate_from(None, Some(empty.path()), &workspace_root()).unwrap();
         assert_eq!(a.root(), workspace_root().as_path());
         assert!(a.shader_dirs().iter().all(|d| d.ends_with("shaders")));
     }
@@ -199,14 +218,21 @@ mod tests {
 
     #[test]
     fn nothing_found_lists_every_place_tried() {
-        let env = temp_root("none-env", &[]);
-        let exe = temp_root("none-exe", &[]);
-        let ws = temp_root("none-ws", &[]);
-        let err = Assets::locate_from(Some(env.clone().into()), Some(&exe), &ws).unwrap_err();
+        let (env, exe, ws) = (
+            temp_root("none-env", &[]),
+            temp_root("none-exe", &[]),
+            temp_root("none-ws", &[]),
+        );
+        let err = Assets::locate_from(
+            Some(env.path().as_os_str().to_owned()),
+            Some(exe.path()),
+            ws.path(),
+        )
+        .unwrap_err();
         let text = err.to_string();
         for p in [&env, &exe, &ws] {
             assert!(
-                text.contains(&p.join("shaders").display().to_string()),
+                text.contains(&p.path().join("shaders").display().to_string()),
                 "{text}"
             );
         }
@@ -215,8 +241,9 @@ mod tests {
 
     #[test]
     fn missing_file_lists_paths() {
-        let exe = temp_root("miss", &["shaders"]);
-        let a = Assets::locate_from(None, Some(&exe), &workspace_root()).unwrap();
+        let exe_dir = temp_root("miss", &["shaders"]);
+        let exe = exe_dir.path();
+        let a = Assets::locate_from(None, Some(exe), &workspace_root()).unwrap();
         let err = a.shader("nope/x.frag").unwrap_err().to_string();
         assert!(
             err.contains(&exe.join("shaders/nope/x.frag").display().to_string()),

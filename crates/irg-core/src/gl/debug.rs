@@ -1,3 +1,4 @@
+//! GL errors made visible: `KHR_debug` messages to `log`, and a counter that tests assert on.
 use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::Arc;
 

@@ -1,4 +1,7 @@
+//! The offscreen framebuffer that stands in for the window in headless runs.
 use glow::HasContext;
+
+use super::{GlError, GlObject};
 
 /// The colour (RGBA8) + depth 24 / stencil 8 framebuffer that stands in for the window in headless
 /// runs. Exercises never bind it by name: they call `Ctx::bind_screen`, which binds this or the window.
@@ -11,12 +14,28 @@ pub struct OffscreenTarget {
 
 impl OffscreenTarget {
     /// Creates the framebuffer with attachments of `size` physical pixels.
-    pub fn new(gl: &glow::Context, size: (u32, u32)) -> Result<Self, String> {
-        // SAFETY: objects are created and attached on the current context; completeness is checked.
+    pub fn new(gl: &glow::Context, size: (u32, u32)) -> Result<Self, GlError> {
+        // SAFETY: objects are created and attached on the current context; completeness is checked,
+        // and whatever was created is deleted again when a later step fails.
         unsafe {
-            let fbo = gl.create_framebuffer()?;
-            let color = gl.create_renderbuffer()?;
-            let depth = gl.create_renderbuffer()?;
+            let fbo = gl
+                .create_framebuffer()
+                .map_err(GlError::creating(GlObject::Framebuffer))?;
+            let color = match gl.create_renderbuffer() {
+                Ok(color) => color,
+                Err(reason) => {
+                    gl.delete_framebuffer(fbo);
+                    return Err(GlError::creating(GlObject::Renderbuffer)(reason));
+                }
+            };
+            let depth = match gl.create_renderbuffer() {
+                Ok(depth) => depth,
+                Err(reason) => {
+                    gl.delete_renderbuffer(color);
+                    gl.delete_framebuffer(fbo);
+                    return Err(GlError::creating(GlObject::Renderbuffer)(reason));
+                }
+            };
             let target = OffscreenTarget {
                 fbo,
                 color,
@@ -31,7 +50,7 @@ impl OffscreenTarget {
         }
     }
 
-    unsafe fn allocate(&self, gl: &glow::Context, (w, h): (u32, u32)) -> Result<(), String> {
+    unsafe fn allocate(&self, gl: &glow::Context, (w, h): (u32, u32)) -> Result<(), GlError> {
         let (w, h) = (w.max(1) as i32, h.max(1) as i32);
         gl.bind_renderbuffer(glow::RENDERBUFFER, Some(self.color));
         gl.renderbuffer_storage(glow::RENDERBUFFER, glow::RGBA8, w, h);
@@ -53,15 +72,16 @@ impl OffscreenTarget {
         );
         let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
         if status != glow::FRAMEBUFFER_COMPLETE {
-            return Err(format!(
-                "offscreen framebuffer incomplete (status 0x{status:04X})"
-            ));
+            return Err(GlError::IncompleteFramebuffer {
+                framebuffer: "offscreen",
+                status,
+            });
         }
         Ok(())
     }
 
     /// Reallocates the attachments for a new size (a scripted `resize`).
-    pub fn resize(&mut self, gl: &glow::Context, size: (u32, u32)) -> Result<(), String> {
+    pub fn resize(&mut self, gl: &glow::Context, size: (u32, u32)) -> Result<(), GlError> {
         // SAFETY: the objects belong to this context.
         unsafe { self.allocate(gl, size)? };
         self.size = size;

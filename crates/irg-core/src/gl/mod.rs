@@ -1,17 +1,23 @@
 //! Thin wrappers over glow: just enough to keep the exercises free of boilerplate, never so much that
 //! they hide what the lab teaches (an exercise that must call `glDrawElements` still does).
 mod debug;
+mod error;
 mod framebuffer;
 mod raster_view;
 mod readback;
+mod screen;
 mod shader;
+mod shaders;
 mod texture;
 
 pub use debug::GlErrorCounter;
+pub use error::{framebuffer_status_name, GlError, GlObject};
 pub use framebuffer::OffscreenTarget;
 pub use raster_view::*;
 pub use readback::read_pixels_rgba;
-pub use shader::{Shader, ShaderError, ShaderStage, WeakShader};
+pub use screen::Screen;
+pub use shader::{Shader, ShaderError, ShaderSource, ShaderStage, WeakShader};
+pub use shaders::ShaderLibrary;
 pub use texture::*;
 
 /// The OpenGL version every exercise needs (core profile).

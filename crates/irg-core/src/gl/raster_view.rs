@@ -10,8 +10,8 @@ use std::rc::Rc;
 use glam::IVec2;
 use glow::HasContext;
 
-use super::{Shader, Viewport};
-use crate::app::Ctx;
+use super::{GlError, GlObject, Screen, Shader, ShaderError, ShaderLibrary, Viewport};
+use crate::input::{Input, MouseButton};
 use crate::raster::{fragment_from_window, raster_size_for_window, Grafika};
 
 /// The shader files of the textured quad, under `shaders/`.
@@ -44,14 +44,18 @@ impl RasterView {
     /// Loads the quad's shader and creates the (still empty) texture. `fragment_px` is the edge of
     /// one fragment in logical window pixels ([`DEFAULT_FRAGMENT_PX`](crate::raster::DEFAULT_FRAGMENT_PX)
     /// in the labs); 0 is treated as 1.
-    pub fn new(ctx: &mut Ctx, fragment_px: u32) -> anyhow::Result<Self> {
-        let shader = ctx.load_shader(&SHADER_FILES)?;
-        let gl = Rc::clone(ctx.gl_rc());
+    pub fn new(shaders: &mut ShaderLibrary, fragment_px: u32) -> Result<Self, ShaderError> {
+        let shader = shaders.load(&SHADER_FILES)?;
+        let gl = Rc::clone(shaders.gl());
         // SAFETY: objects are created on the current context and configured before use.
         let (vao, texture) = unsafe {
             // The quad's corners come from gl_VertexID, but core profile still needs a VAO bound.
-            let vao = gl.create_vertex_array().map_err(anyhow::Error::msg)?;
-            let texture = gl.create_texture().map_err(anyhow::Error::msg)?;
+            let vao = gl
+                .create_vertex_array()
+                .map_err(GlError::creating(GlObject::VertexArray))?;
+            let texture = gl
+                .create_texture()
+                .map_err(GlError::creating(GlObject::Texture))?;
             gl.bind_texture(glow::TEXTURE_2D, Some(texture));
             for (parameter, value) in [
                 (glow::TEXTURE_MIN_FILTER, glow::NEAREST),
@@ -83,8 +87,8 @@ impl RasterView {
     }
 
     /// Edge of one fragment in physical pixels at the context's scale factor (at least 1).
-    pub fn physical_fragment_px(&self, ctx: &Ctx) -> u32 {
-        let px = (f64::from(self.fragment_px) * ctx.scale_factor()).round();
+    pub fn physical_fragment_px(&self, screen: &Screen) -> u32 {
+        let px = (f64::from(self.fragment_px) * screen.scale_factor()).round();
         if px >= 1.0 && px <= f64::from(u32::MAX) {
             px as u32
         } else {
@@ -93,16 +97,22 @@ impl RasterView {
     }
 
     /// The raster size that fills the current drawable: `size / fragment`, rounded down.
-    pub fn raster_size(&self, ctx: &Ctx) -> (u32, u32) {
-        let (w, h) = ctx.size();
-        raster_size_for_window(w, h, self.physical_fragment_px(ctx))
+    pub fn raster_size(&self, screen: &Screen) -> (u32, u32) {
+        let (w, h) = screen.size();
+        raster_size_for_window(w, h, self.physical_fragment_px(screen))
+    }
+
+    /// A new, cleared raster of [`raster_size`](Self::raster_size): what an exercise starts with.
+    pub fn new_raster(&self, screen: &Screen) -> Grafika {
+        let (w, h) = self.raster_size(screen);
+        Grafika::new(w, h)
     }
 
     /// Resizes `raster` to [`raster_size`](Self::raster_size) if it differs (a new window size, a
     /// headless `--size`, a window moved to a screen of another scale factor). Returns `true` when it did: the raster is then cleared
     /// and the caller redraws its scene, which it keeps in fragment coordinates.
-    pub fn fit(&self, ctx: &Ctx, raster: &mut Grafika) -> bool {
-        let (w, h) = self.raster_size(ctx);
+    pub fn fit(&self, screen: &Screen, raster: &mut Grafika) -> bool {
+        let (w, h) = self.raster_size(screen);
         if (raster.width(), raster.height()) == (w, h) {
             return false;
         }
@@ -120,16 +130,26 @@ impl RasterView {
     /// Call at the start of `render`: fits `raster` to the window ([`fit`](Self::fit)) and says
     /// whether the caller must redraw it from its scene, because the size changed or
     /// [`invalidate`](Self::invalidate) was called (it is `true` on the first frame).
-    pub fn prepare(&mut self, ctx: &Ctx, raster: &mut Grafika) -> bool {
-        let resized = self.fit(ctx, raster);
+    pub fn prepare(&mut self, screen: &Screen, raster: &mut Grafika) -> bool {
+        let resized = self.fit(screen, raster);
         std::mem::take(&mut self.stale) || resized
     }
 
     /// The fragment under a window position (physical pixels, origin top-left, as in
-    /// [`Input`](crate::app::Input)); outside the raster when the position is.
-    pub fn fragment_at(&self, ctx: &Ctx, x: f64, y: f64) -> IVec2 {
-        let (fx, fy) = fragment_from_window(x, y, ctx.size().1, self.physical_fragment_px(ctx));
+    /// [`Input`](crate::input::Input)); outside the raster when the position is.
+    pub fn fragment_at(&self, screen: &Screen, x: f64, y: f64) -> IVec2 {
+        let (fx, fy) =
+            fragment_from_window(x, y, screen.size().1, self.physical_fragment_px(screen));
         IVec2::new(fx, fy)
+    }
+
+    /// The button and the fragment of a mouse press (`None` for any other event): what a raster
+    /// lab's clicks mean.
+    pub fn pressed(&self, screen: &Screen, event: &Input) -> Option<(MouseButton, IVec2)> {
+        match *event {
+            Input::MousePress { button, x, y } => Some((button, self.fragment_at(screen, x, y))),
+            _ => None,
+        }
     }
 
     /// How many times the texture was sent to the GPU. Tests use it to check that a frame whose
@@ -142,11 +162,11 @@ impl RasterView {
     /// call, then draws the quad over the `width x height` fragments' physical pixels at
     /// the bottom-left, the area [`fragment_at`](Self::fragment_at) maps; the strip narrower than
     /// a fragment at the top or right stays black.
-    pub fn draw(&mut self, ctx: &Ctx, raster: &Grafika) {
+    pub fn draw(&mut self, screen: &Screen, raster: &Grafika) {
         self.upload(raster);
         let gl = &self.gl;
-        ctx.bind_screen();
-        let fragment = self.physical_fragment_px(ctx);
+        screen.bind(gl);
+        let fragment = self.physical_fragment_px(screen);
         let area = Viewport {
             x: 0,
             y: 0,
@@ -170,7 +190,7 @@ impl RasterView {
             gl.bind_vertex_array(None);
             gl.bind_texture(glow::TEXTURE_2D, None);
         }
-        ctx.bind_screen();
+        screen.bind(gl);
     }
 
     fn upload(&mut self, raster: &Grafika) {

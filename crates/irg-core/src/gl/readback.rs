@@ -1,3 +1,4 @@
+//! The drawn picture read back from GL, right side up, for screenshots and tests.
 use glow::HasContext;
 
 use super::flip_rows;

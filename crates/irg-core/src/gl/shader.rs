@@ -1,3 +1,4 @@
+//! Shader programs from files: compile errors as `file:line:column`, cached uniforms, reload.
 use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
 use std::fmt;
@@ -7,10 +8,12 @@ use std::rc::{Rc, Weak};
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use glow::HasContext;
 
-use crate::assets::{AssetError, Assets};
+use super::{GlError, GlObject};
+use crate::assets::{same_file, AssetError, Assets};
 
-/// A programmable stage, chosen by a shader file's extension (`.vert`, `.geom`, `.frag`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// A programmable stage. A shader file's extension names it (`.vert`, `.geom`, `.frag`); a file
+/// with a neutral extension is given one with [`ShaderStage::file`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ShaderStage {
     /// `.vert`
     Vertex,
@@ -31,12 +34,74 @@ impl ShaderStage {
         }
     }
 
+    /// A file under `shaders/` compiled as this stage, whatever its extension says. GLSL 3.30 has
+    /// no `#include`, so a function several programs share is a file of its own, linked into the
+    /// stage that calls it: `ShaderStage::Geometry.file("vjezba8c/lighting.glsl")`.
+    pub const fn file(self, path: &str) -> ShaderSource<'_> {
+        ShaderSource {
+            path,
+            stage: Some(self),
+        }
+    }
+
     fn gl_enum(self) -> u32 {
         match self {
             Self::Vertex => glow::VERTEX_SHADER,
             Self::Geometry => glow::GEOMETRY_SHADER,
             Self::Fragment => glow::FRAGMENT_SHADER,
         }
+    }
+}
+
+/// One file of a program: its path under `shaders/` and the stage it is compiled as.
+///
+/// A plain path converts into a source whose stage follows the extension, so
+/// `&["vjezba4/wire.vert", "vjezba4/wire.frag"]` is a list of sources as it stands. A file with a
+/// neutral extension, such as a function that several stages share, names its stage with
+/// [`ShaderStage::file`]:
+///
+/// ```
+/// use irg_core::gl::{ShaderSource, ShaderStage};
+///
+/// let phong = [
+///     ShaderSource::file("vjezba8c/phong.vert"),
+///     ShaderSource::file("vjezba8c/phong.frag"),
+///     ShaderStage::Fragment.file("vjezba8c/lighting.glsl"),
+/// ];
+/// assert_eq!(phong[0].stage(), Some(ShaderStage::Vertex));
+/// assert_eq!(phong[2].stage(), Some(ShaderStage::Fragment));
+/// assert_eq!(ShaderSource::from("vjezba8c/lighting.glsl").stage(), None);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct ShaderSource<'a> {
+    path: &'a str,
+    /// `None`: the extension decides, when the program is built.
+    stage: Option<ShaderStage>,
+}
+
+impl<'a> ShaderSource<'a> {
+    /// A file whose extension (`.vert`, `.geom`, `.frag`) names its stage.
+    pub const fn file(path: &'a str) -> Self {
+        ShaderSource { path, stage: None }
+    }
+
+    /// The path under `shaders/`, as given.
+    pub const fn path(&self) -> &'a str {
+        self.path
+    }
+
+    /// The stage the file is compiled as: the one named, else the extension's; `None` when neither
+    /// says (building the program then fails with [`ShaderError::UnknownStage`]).
+    pub fn stage(&self) -> Option<ShaderStage> {
+        self.stage
+            .or_else(|| ShaderStage::from_path(Path::new(self.path)))
+    }
+}
+
+impl<'a> From<&'a str> for ShaderSource<'a> {
+    /// The stage follows the extension, as [`ShaderSource::file`].
+    fn from(path: &'a str) -> Self {
+        ShaderSource::file(path)
     }
 }
 
@@ -65,8 +130,8 @@ pub enum ShaderError {
         /// The OS error.
         source: std::io::Error,
     },
-    /// The extension does not say which stage the file is.
-    #[error("{}: unknown shader stage (use .vert, .geom or .frag)", file.display())]
+    /// Neither the program nor the extension says which stage the file is.
+    #[error("{}: the extension names no shader stage; use .vert, .geom or .frag, or name the stage as in ShaderStage::Fragment.file(\"...\")", file.display())]
     UnknownStage {
         /// The file.
         file: PathBuf,
@@ -89,9 +154,9 @@ pub enum ShaderError {
         /// The driver's log.
         log: String,
     },
-    /// GL refused to create an object.
-    #[error("OpenGL: {0}")]
-    Gl(String),
+    /// GL refused to create the program or a shader object.
+    #[error(transparent)]
+    Gl(#[from] GlError),
 }
 
 fn format_compile(file: &str, diagnostics: &[Diagnostic], log: &str) -> String {
@@ -222,7 +287,8 @@ impl Drop for ShaderInner {
 /// Cloning gives another handle to the same program. Uniform locations are looked up once and
 /// cached. A program loaded from files can be rebuilt with [`Shader::reload`]; if the new source does
 /// not compile, the last good program stays in use, which is what keeps a window alive while a
-/// student edits a shader.
+/// student edits a shader. A reload that succeeds starts with every uniform at its default, so
+/// uniforms are set every frame.
 #[derive(Clone)]
 pub struct Shader {
     inner: Rc<ShaderInner>,
@@ -253,17 +319,27 @@ impl Shader {
         WeakShader(Rc::downgrade(&self.inner))
     }
 
-    /// Builds a program from shader files under `shaders/`, e.g.
-    /// `["primjer-opengl/panel.vert", "primjer-opengl/panel.frag"]`; the stage follows the extension.
-    pub fn from_files(
+    /// Builds a program from shader files under `shaders/`. Each file is compiled as its own
+    /// shader object, so several files may share a stage, and errors name the file they are in.
+    ///
+    /// Plain paths take the stage from the extension: `&["primjer-opengl/vertex_color.vert",
+    /// "primjer-opengl/vertex_color.frag"]`. A list of [`ShaderSource`]s may also name a stage:
+    /// `&[ShaderSource::file("vjezba8c/phong.vert"),
+    /// ShaderSource::file("vjezba8c/phong.frag"), ShaderStage::Fragment.file("vjezba8c/lighting.glsl")]`.
+    pub fn from_files<'a, S>(
         gl: &Rc<glow::Context>,
         assets: &Assets,
-        files: &[&str],
-    ) -> Result<Self, ShaderError> {
+        files: &[S],
+    ) -> Result<Self, ShaderError>
+    where
+        S: Into<ShaderSource<'a>> + Copy,
+    {
         let mut stages = Vec::with_capacity(files.len());
-        for f in files {
-            let path = assets.shader(f)?;
-            let stage = ShaderStage::from_path(&path)
+        for &file in files {
+            let source: ShaderSource<'a> = file.into();
+            let path = assets.shader(source.path())?;
+            let stage = source
+                .stage()
                 .ok_or_else(|| ShaderError::UnknownStage { file: path.clone() })?;
             stages.push((stage, Source::File(path)));
         }
@@ -305,8 +381,14 @@ impl Shader {
         })
     }
 
-    /// Re-reads and rebuilds the program. On failure the previous program stays in use and the
-    /// error says why; on success uniform locations are looked up afresh.
+    /// Re-reads the files and rebuilds the program. On failure the previous program stays in use
+    /// and the error says why.
+    ///
+    /// On success this is a new GL program: every uniform is back at its default (zero, or its
+    /// initialiser in the GLSL), whatever was set on the old one, and locations are looked up
+    /// afresh. An exercise therefore sets its uniforms every frame (in `render`), never only once
+    /// after loading, or an edited shader draws with zeros (a black picture, every vertex at the
+    /// origin).
     pub fn reload(&self) -> Result<(), ShaderError> {
         let new = link(&self.inner.gl, &self.inner.stages)?;
         let old = self.inner.program.replace(new);
@@ -425,17 +507,15 @@ impl Shader {
     }
 }
 
-fn same_file(a: &Path, b: &Path) -> bool {
-    a == b || matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
-}
-
 fn link(
     gl: &glow::Context,
     stages: &[(ShaderStage, Source)],
 ) -> Result<glow::Program, ShaderError> {
     // SAFETY: every object created here is either attached to the returned program or deleted.
     unsafe {
-        let program = gl.create_program().map_err(ShaderError::Gl)?;
+        let program = gl
+            .create_program()
+            .map_err(GlError::creating(GlObject::Program))?;
         let mut compiled = Vec::with_capacity(stages.len());
         let cleanup = |compiled: &[glow::Shader]| {
             for s in compiled {
@@ -453,9 +533,9 @@ fn link(
             };
             let shader = match gl.create_shader(stage.gl_enum()) {
                 Ok(s) => s,
-                Err(e) => {
+                Err(reason) => {
                     cleanup(&compiled);
-                    return Err(ShaderError::Gl(e));
+                    return Err(GlError::creating(GlObject::Shader)(reason).into());
                 }
             };
             compiled.push(shader);
@@ -555,5 +635,53 @@ mod tests {
             Some(ShaderStage::Fragment)
         );
         assert_eq!(ShaderStage::from_path(Path::new("b.glsl")), None);
+    }
+
+    #[test]
+    fn a_named_stage_wins_over_the_extension() {
+        let shared = ShaderStage::Geometry.file("vjezba8c/lighting.glsl");
+        assert_eq!(shared.path(), "vjezba8c/lighting.glsl");
+        assert_eq!(shared.stage(), Some(ShaderStage::Geometry));
+        assert_eq!(
+            ShaderStage::Vertex.file("x/odd.frag").stage(),
+            Some(ShaderStage::Vertex)
+        );
+        assert_eq!(
+            ShaderSource::from("x/a.frag"),
+            ShaderSource::file("x/a.frag")
+        );
+        assert_eq!(
+            ShaderSource::from("x/a.frag").stage(),
+            Some(ShaderStage::Fragment)
+        );
+        assert_eq!(ShaderSource::from("x/lighting.glsl").stage(), None);
+    }
+
+    #[test]
+    fn a_shared_file_in_another_stage_reports_its_own_path_and_line() {
+        // Each file is its own shader object, so the driver's line numbers count from the shared
+        // file's first line whatever stage it is compiled as (Mesa's geometry-stage log here).
+        let e = ShaderError::Compile {
+            file: "shaders/vjezba8c/lighting.glsl".into(),
+            diagnostics: parse_log(
+                "0:57(14): error: `nromal' undeclared\n0:57(5): error: operands to arithmetic operators must be numeric",
+            ),
+            log: String::new(),
+        };
+        assert_eq!(
+            e.to_string(),
+            "shaders/vjezba8c/lighting.glsl:57:14: error: `nromal' undeclared\n\
+             shaders/vjezba8c/lighting.glsl:57:5: error: operands to arithmetic operators must be numeric"
+        );
+    }
+
+    #[test]
+    fn an_unknown_extension_says_how_to_name_the_stage() {
+        let e = ShaderError::UnknownStage {
+            file: PathBuf::from("shaders/x/lighting.glsl"),
+        };
+        let text = e.to_string();
+        assert!(text.starts_with("shaders/x/lighting.glsl: "), "{text}");
+        assert!(text.contains("ShaderStage::Fragment.file"), "{text}");
     }
 }

@@ -12,7 +12,7 @@ use std::rc::Rc;
 use glow::HasContext;
 use image::{ColorType, DynamicImage, ImageReader};
 
-use super::flip_rows;
+use super::{flip_rows, GlError, GlObject};
 
 /// Why a texture could not be made. Every message names the file (or says it was generated data).
 #[derive(Debug, thiserror::Error)]
@@ -76,8 +76,8 @@ pub enum TextureError {
         expected: usize,
     },
     /// GL refused to create the texture object (typically a lost context).
-    #[error("OpenGL could not create a texture object: {0}")]
-    Gl(String),
+    #[error(transparent)]
+    Gl(#[from] GlError),
 }
 
 /// How one kind of pixel goes to `glTexImage2D`.
@@ -305,7 +305,9 @@ impl Texture {
         // bytes and no padding, which UNPACK_ALIGNMENT 1 tells GL when rows are not 4-aligned.
         // The previous binding and alignment are restored so the caller's state is untouched.
         unsafe {
-            let raw = gl.create_texture().map_err(TextureError::Gl)?;
+            let raw = gl
+                .create_texture()
+                .map_err(GlError::creating(GlObject::Texture))?;
             let previous = gl.get_parameter_texture(glow::TEXTURE_BINDING_2D);
             let alignment = gl.get_parameter_i32(glow::UNPACK_ALIGNMENT);
             gl.bind_texture(glow::TEXTURE_2D, Some(raw));

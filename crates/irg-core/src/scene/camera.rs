@@ -1,7 +1,8 @@
+//! The camera, and the controls of chapter 5.2.3 that steer it or any other transform.
 use glam::{Mat4, Vec3};
 
 use super::transform::Transform;
-use crate::app::{Ctx, Input, Key, MouseButton};
+use crate::input::{Control, HeldKeys, Input, Key, MouseButton};
 use crate::math::{self, MathError};
 
 /// A camera: a [`Transform`] (it can be moved like any object) plus the view volume of a
@@ -96,31 +97,32 @@ impl Default for FpsControls {
 
 impl FpsControls {
     /// The controls' lines for an exercise's `CONTROLS`.
-    pub const HELP: &'static [crate::app::Control] = &[
-        crate::app::Control {
+    pub const HELP: &'static [Control] = &[
+        Control {
             keys: "W/S",
             action: "move forward/back (local -z/+z)",
         },
-        crate::app::Control {
+        Control {
             keys: "A/D",
             action: "move left/right (local -x/+x)",
         },
-        crate::app::Control {
+        Control {
             keys: "E/Q",
             action: "move down/up (local -y/+y)",
         },
-        crate::app::Control {
+        Control {
             keys: "Tab / middle click",
             action: "capture the mouse to look around (again: release)",
         },
-        crate::app::Control {
+        Control {
             keys: "mouse",
             action: "while captured: turn (up/down about local x, left/right about world y)",
         },
     ];
 
-    /// Handles capture toggling and mouse steering; returns true when the event was used.
-    pub fn input(&mut self, ctx: &mut Ctx, event: &Input, target: &mut Transform) -> bool {
+    /// Handles capture toggling and mouse steering of `target`. When the capture toggles, the
+    /// exercise passes it on to the window with `Ctx::set_cursor_grab` (see [`Steer`]).
+    pub fn input(&mut self, event: &Input, target: &mut Transform) -> Steer {
         match event {
             Input::KeyPress(Key::Tab)
             | Input::MousePress {
@@ -128,14 +130,13 @@ impl FpsControls {
                 ..
             } => {
                 self.captured = !self.captured;
-                ctx.set_cursor_grab(self.captured);
-                true
+                Steer::Capture(self.captured)
             }
             Input::MouseMotion { dx, dy } if self.captured => {
                 self.turn(target, *dx as f32, *dy as f32);
-                true
+                Steer::Turned
             }
-            _ => false,
+            _ => Steer::Unused,
         }
     }
 
@@ -152,17 +153,33 @@ impl FpsControls {
     }
 
     /// Moves `target` for the keys held now over `dt` seconds; returns whether it moved.
-    pub fn update(&self, ctx: &Ctx, dt: f32, target: &mut Transform) -> bool {
-        let axis = |plus: char, minus: char| {
-            ctx.is_key_down(Key::Char(plus)) as i32 as f32
-                - ctx.is_key_down(Key::Char(minus)) as i32 as f32
-        };
+    pub fn update(&self, keys: &HeldKeys, dt: f32, target: &mut Transform) -> bool {
+        let axis = |plus: char, minus: char| keys.axis(Key::Char(plus), Key::Char(minus));
         let local = Vec3::new(axis('d', 'a'), axis('q', 'e'), axis('s', 'w'));
         if local == Vec3::ZERO {
             return false;
         }
         target.move_local(local.normalize() * self.speed * dt);
         true
+    }
+}
+
+/// What [`FpsControls::input`] did with an event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Steer {
+    /// Not a steering event: the exercise may use it.
+    Unused,
+    /// The mouse turned the target.
+    Turned,
+    /// Capture was switched on or off: hand this to `Ctx::set_cursor_grab`, which hides and
+    /// holds the cursor while steering.
+    Capture(bool),
+}
+
+impl Steer {
+    /// Whether the controls used the event.
+    pub fn used(self) -> bool {
+        self != Steer::Unused
     }
 }
 

@@ -15,6 +15,7 @@ use crate::geometry::{
     bezier_bernstein, bezier_tangent, interpolating_control_n, interpolating_cubic_control,
     sample_uniform, GeometryError,
 };
+use crate::gl::GlError;
 
 /// Which Bezier curve a [`Curve`] builds from its points.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -87,8 +88,8 @@ pub enum CurveError {
         source: GeometryError,
     },
     /// GL refused to create the curve's buffers.
-    #[error("OpenGL: {0}")]
-    Gl(String),
+    #[error(transparent)]
+    Gl(#[from] GlError),
 }
 
 /// The control polygon of the Bezier curve of `kind` through or near `points`: the points
@@ -230,7 +231,7 @@ impl Curve {
             vertices: Vec::new(),
             arc: ArcLength::default(),
             error: None,
-            lines: Lines::new(gl).map_err(CurveError::Gl)?,
+            lines: Lines::new(gl)?,
         };
         curve.refresh();
         Ok(curve)

@@ -1,9 +1,10 @@
+//! Coloured lines on the GPU (axes, control polygons, curves), uploaded only when they change.
 use std::rc::Rc;
 
 use glam::Vec3;
 use glow::HasContext;
 
-use crate::gl::as_bytes;
+use crate::gl::{as_bytes, GlError, GlObject};
 
 /// Coloured line vertices on the GPU: coordinate axes, control polygons, curves. Interleaved
 /// position + colour at attribute locations 0 and 1 (shaders/common/lines.vert). The buffer is
@@ -19,11 +20,20 @@ pub struct Lines {
 
 impl Lines {
     /// An empty set of lines.
-    pub fn new(gl: &Rc<glow::Context>) -> Result<Self, String> {
-        // SAFETY: objects created and configured on the current context.
+    pub fn new(gl: &Rc<glow::Context>) -> Result<Self, GlError> {
+        // SAFETY: objects created and configured on the current context; the array is deleted
+        // again when the buffer cannot be made.
         unsafe {
-            let vao = gl.create_vertex_array()?;
-            let vbo = gl.create_buffer()?;
+            let vao = gl
+                .create_vertex_array()
+                .map_err(GlError::creating(GlObject::VertexArray))?;
+            let vbo = match gl.create_buffer() {
+                Ok(vbo) => vbo,
+                Err(reason) => {
+                    gl.delete_vertex_array(vao);
+                    return Err(GlError::creating(GlObject::Buffer)(reason));
+                }
+            };
             gl.bind_vertex_array(Some(vao));
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(vbo));
             gl.enable_vertex_attrib_array(0);
@@ -43,7 +53,7 @@ impl Lines {
     }
 
     /// The global coordinate axes from the origin, `length` long: x red, y green, z blue.
-    pub fn axes(gl: &Rc<glow::Context>, length: f32) -> Result<Self, String> {
+    pub fn axes(gl: &Rc<glow::Context>, length: f32) -> Result<Self, GlError> {
         let mut lines = Lines::new(gl)?;
         let (r, g, b) = (Vec3::X, Vec3::Y, Vec3::Z);
         lines.set(

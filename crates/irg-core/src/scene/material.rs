@@ -1,3 +1,4 @@
+//! The Phong model's inputs: materials, point lights, and light uniform names built once.
 use glam::Vec3;
 
 use super::transform::Transform;

@@ -1,3 +1,4 @@
+//! A model as one drawable body: CPU arrays (normalised, normals, tangent frames) and a VAO.
 use std::path::Path;
 use std::rc::Rc;
 
@@ -7,7 +8,7 @@ use glow::HasContext;
 use super::material::Material;
 use crate::assets::import::{load_model, ImportError, MaterialData, MeshData, ModelData};
 use crate::geometry::{normalization_matrix, vertex_normals, Aabb, GeometryError};
-use crate::gl::as_bytes;
+use crate::gl::{as_bytes, GlError, GlObject};
 
 /// Floats per interleaved vertex: position 3, normal 3, uv 2, tangent 4 (attribute locations 0, 1,
 /// 2, 3 in every shader of the project). The tangent's w is its handedness: +1 when the bitangent
@@ -35,9 +36,9 @@ pub enum MeshError {
         /// The number of positions.
         expected: usize,
     },
-    /// GL refused to create a buffer.
-    #[error("OpenGL: {0}")]
-    Gl(String),
+    /// GL refused to create the vertex array or a buffer.
+    #[error(transparent)]
+    Gl(#[from] GlError),
 }
 
 /// Joins all meshes of a model into one (indices offset), so a whole model can be normalised and
@@ -174,9 +175,12 @@ impl Mesh {
         // SAFETY: objects are created on the current context and filled below.
         let (vao, vbo, ebo) = unsafe {
             (
-                gl.create_vertex_array().map_err(MeshError::Gl)?,
-                gl.create_buffer().map_err(MeshError::Gl)?,
-                gl.create_buffer().map_err(MeshError::Gl)?,
+                gl.create_vertex_array()
+                    .map_err(GlError::creating(GlObject::VertexArray))?,
+                gl.create_buffer()
+                    .map_err(GlError::creating(GlObject::Buffer))?,
+                gl.create_buffer()
+                    .map_err(GlError::creating(GlObject::Buffer))?,
             )
         };
         let normals = if computed_normals {

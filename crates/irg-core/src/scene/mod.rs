@@ -12,7 +12,7 @@ mod renderer;
 mod shadow_map;
 mod transform;
 
-pub use camera::{Camera, FpsControls};
+pub use camera::{Camera, FpsControls, Steer};
 pub use curve::*;
 pub use lighting::{
     phong, phong_terms, reflect, Components, LightArrayUniforms, LightingOptions, PhongTerms,

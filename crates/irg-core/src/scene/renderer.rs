@@ -1,3 +1,4 @@
+//! Draws a scene's objects grouped by mesh and shader, binding each program and VAO once.
 use glam::Mat4;
 
 use super::material::Material;

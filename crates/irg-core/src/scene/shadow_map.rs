@@ -6,6 +6,8 @@ use std::rc::Rc;
 use glam::{Mat4, Vec3};
 use glow::HasContext;
 
+use crate::gl::{framebuffer_status_name, GlError, GlObject};
+
 /// Why a shadow map could not be made.
 #[derive(Debug, thiserror::Error)]
 pub enum ShadowMapError {
@@ -20,11 +22,17 @@ pub enum ShadowMapError {
         max: u32,
     },
     /// GL refused to create the texture or the framebuffer.
-    #[error("OpenGL could not create the shadow map: {0}")]
-    Gl(String),
+    #[error(transparent)]
+    Gl(#[from] GlError),
     /// `glCheckFramebufferStatus` did not say complete.
-    #[error("the shadow map framebuffer is incomplete (status 0x{0:04X}); the driver may not render into DEPTH_COMPONENT24 textures")]
-    Incomplete(u32),
+    #[error(
+        "the shadow map framebuffer is incomplete ({}, 0x{status:04X}); the driver may not render into DEPTH_COMPONENT24 textures",
+        framebuffer_status_name(*.status)
+    )]
+    Incomplete {
+        /// What `glCheckFramebufferStatus` returned.
+        status: u32,
+    },
 }
 
 /// A depth texture attached to its own framebuffer: pass 1 of lab 10 renders the scene from the
@@ -64,7 +72,9 @@ impl ShadowMap {
             }
             let previous_texture = gl.get_parameter_texture(glow::TEXTURE_BINDING_2D);
             let previous_fbo = gl.get_parameter_framebuffer(glow::FRAMEBUFFER_BINDING);
-            let depth = gl.create_texture().map_err(ShadowMapError::Gl)?;
+            let depth = gl
+                .create_texture()
+                .map_err(GlError::creating(GlObject::Texture))?;
             gl.bind_texture(glow::TEXTURE_2D, Some(depth));
             let size = resolution as i32;
             gl.tex_image_2d(
@@ -92,9 +102,9 @@ impl ShadowMap {
 
             let fbo = match gl.create_framebuffer() {
                 Ok(fbo) => fbo,
-                Err(e) => {
+                Err(reason) => {
                     gl.delete_texture(depth);
-                    return Err(ShadowMapError::Gl(e));
+                    return Err(GlError::creating(GlObject::Framebuffer)(reason).into());
                 }
             };
             // From here on Drop cleans up both objects on an early return.
@@ -117,7 +127,7 @@ impl ShadowMap {
             let status = gl.check_framebuffer_status(glow::FRAMEBUFFER);
             gl.bind_framebuffer(glow::FRAMEBUFFER, previous_fbo);
             if status != glow::FRAMEBUFFER_COMPLETE {
-                return Err(ShadowMapError::Incomplete(status));
+                return Err(ShadowMapError::Incomplete { status });
             }
             Ok(map)
         }

@@ -1,3 +1,4 @@
+//! Where anything in the scene is: position, orientation, scale, and the matrices they give.
 use glam::{Mat3, Mat4, Quat, Vec3};
 
 /// Position, orientation and scale of anything placed in the scene (an object, the camera, a

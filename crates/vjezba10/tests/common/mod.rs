@@ -22,7 +22,7 @@ pub fn pixel_of(ex: &Vjezba10, p: Vec3, (w, h): (u32, u32)) -> (u32, u32) {
 /// Renders with every light's diffuse and specular at zero: the ambient term alone. The lights
 /// are restored (and rendered) afterwards.
 pub fn ambient_only(run: &mut TestRun<Vjezba10>) -> RgbaImage {
-    let ex = run.run.exercise_mut();
+    let ex = run.exercise_mut();
     let saved = (ex.white, ex.rgb);
     for s in ex.white.iter_mut().chain(ex.rgb.iter_mut()) {
         s.diffuse = Vec3::ZERO;
@@ -30,7 +30,7 @@ pub fn ambient_only(run: &mut TestRun<Vjezba10>) -> RgbaImage {
     }
     run.script("");
     let image = run.image.clone();
-    let ex = run.run.exercise_mut();
+    let ex = run.exercise_mut();
     (ex.white, ex.rgb) = saved;
     run.script("");
     image

@@ -1,8 +1,10 @@
 #version 330 core
-// The Phong model of lab 8 with the exercise's switches. GLSL 330 has no #include, so this file is
-// linked as its own shader object into the stage that lights: vjezba8a/lighting.geom,
-// vjezba8b/lighting.vert and vjezba8c/lighting.frag are the same text below the #version line (a
-// test keeps them identical), and irg_core::scene::LightingOptions::shade is the CPU reference.
+// The Phong model of lab 8 with the exercise's switches, for all three of its programs. GLSL 330
+// has no #include, so this one file is linked as its own shader object into the stage that lights,
+// which each program names: the geometry stage in vjezba8a (constant shading), the vertex stage
+// in vjezba8b (Gouraud) and the fragment stage in vjezba8c (Phong), e.g.
+// ShaderStage::Fragment.file("vjezba8c/lighting.glsl"). It uses nothing that only one stage has.
+// irg_core::scene::LightingOptions::shade is the CPU reference.
 struct Light {
     vec3 position;
     vec3 ambient;
