@@ -423,6 +423,10 @@ const NOT_IN_REPOSITORY: &[(&str, &str)] = &[
         "vjezba4's README: a placeholder for any model of the user's",
     ),
     (
+        "resources/course/glava/glava.obj",
+        "where the READMEs tell users to put the course's own robot head (git ignores the folder)",
+    ),
+    (
         "-actual.png",
         "what a golden mismatch writes beside the reference",
     ),

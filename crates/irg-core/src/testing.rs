@@ -177,6 +177,49 @@ impl Default for Tolerance {
     }
 }
 
+/// Writes the generated robot head into `dir` the way the course hands out its own: `glava.obj`,
+/// a Blender-style `glava.mtl` whose material `Body` names only
+/// `map_Kd textures\\_Diffuse.png` (the backslash doubled, as in the course's file), and every
+/// map in `textures/` under the course's names. The same geometry, coefficients and maps as
+/// `resources/glava/`, so a lab should draw it as it draws the generated head. Returns the
+/// `.obj`'s path.
+pub fn write_course_head(dir: &std::path::Path) -> PathBuf {
+    let generated = crate::assets::workspace_root()
+        .join("resources")
+        .join("glava");
+    let copy = |from: &std::path::Path, to: &std::path::Path| {
+        std::fs::copy(from, to)
+            .unwrap_or_else(|e| panic!("cannot copy {} to {}: {e}", from.display(), to.display()));
+    };
+    let textures = dir.join("textures");
+    std::fs::create_dir_all(&textures)
+        .unwrap_or_else(|e| panic!("cannot create {}: {e}", textures.display()));
+    copy(&generated.join("glava.obj"), &dir.join("glava.obj"));
+    for map in [
+        "_Diffuse.png",
+        "_Ao.png",
+        "_Glossiness.png",
+        "_Normal.png",
+        "_Height.png",
+    ] {
+        copy(&generated.join("textures").join(map), &textures.join(map));
+    }
+    let own = std::fs::read_to_string(generated.join("glava.mtl"))
+        .unwrap_or_else(|e| panic!("cannot read the generated glava.mtl: {e}"));
+    // The coefficients stay; of the maps only the diffuse one is named, as Blender exported it.
+    let coefficients: String = own
+        .lines()
+        .filter(|l| !l.starts_with("map_") && !l.starts_with("norm") && !l.starts_with("newmtl"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let mtl = format!(
+        "# Blender MTL File: 'glava.blend'\n# Material Count: 1\n\nnewmtl Body\n{coefficients}map_Kd textures\\\\_Diffuse.png\n"
+    );
+    let path = dir.join("glava.mtl");
+    std::fs::write(&path, mtl).unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
+    dir.join("glava.obj")
+}
+
 /// Where golden images live: `tests/golden/` of the workspace.
 pub fn golden_dir() -> PathBuf {
     crate::assets::workspace_root().join("tests").join("golden")

@@ -312,6 +312,8 @@ impl Exercise for Vjezba10 {
         let head = ctx.model_path("glava/glava.obj")?;
         let scene = Scene::load(ctx, &head)
             .with_context(|| format!("loading the scene with {}", head.display()))?;
+        // The head is the one model a user may swap; the rest of figure 10.1 is generated.
+        ctx.say(format!("head: {}", head.display()));
         let scene_shader = ctx.load_shader(&["vjezba10/scene.vert", "vjezba10/scene.frag"])?;
         let depth_shader = ctx.load_shader(&["vjezba10/depth.vert", "vjezba10/depth.frag"])?;
         let overlay_shader =

@@ -350,3 +350,29 @@ fn arrows_and_plus_minus_move_every_light_along_its_axis() {
     }
     assert_eq!(run.gl_errors(), 0);
 }
+
+/// The course's own head (its `.mtl` names only `map_Kd`, as Blender exported it) stands in the
+/// scene as the generated one does: lab 10 uses only the diffuse map, so the picture is the same,
+/// and the console names the head in use.
+#[test]
+fn the_course_layout_head_draws_as_the_generated_one() {
+    let dir = tempfile::tempdir().expect("temporary folder");
+    let model = testing::write_course_head(dir.path());
+    let Some(course) = testing::run_with_model::<Vjezba10>(Some(SIZE), Some(model.clone()), "")
+    else {
+        return;
+    };
+    assert!(
+        course.said(&format!("head: {}", model.display())),
+        "{:#?}",
+        course.console()
+    );
+    let course_image = course.image.clone();
+    drop(course);
+    let Some(generated) = testing::run::<Vjezba10>(Some(SIZE), "") else {
+        return;
+    };
+    if let Err(e) = testing::compare(&generated.image, &course_image, Tolerance::default()) {
+        panic!("the course-layout head differs from the generated one: {e}");
+    }
+}

@@ -6,13 +6,15 @@
 //! `_Ao.png`) darkens the ambient term in creases; glossiness (`map_Ns`) sets the specular exponent
 //! per texel; normal mapping (`norm`, `_Normal.png`) bends the normal in the tangent frame the
 //! import computed; parallax mapping (`map_bump`, `_Height.png`) shifts the UVs toward the viewer
-//! where the surface is high. `V` shows the unmapped head beside the mapped one.
+//! where the surface is high. `V` shows the unmapped head beside the mapped one. The course's own
+//! `.mtl` names none of these: a map the material lacks is taken by the course's file name beside
+//! the diffuse texture, or its key says which `.mtl` line would add it.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 use anyhow::Context as _;
-use irg_core::app::{join_controls, Control, Ctx, Exercise, Input, Key};
+use irg_core::app::{join_controls, on_off, Control, Ctx, Exercise, Input, Key};
 use irg_core::assets::import::{MaterialData, TextureKind};
 use irg_core::gl::{Shader, Texture, Viewport};
 use irg_core::glam::Vec3;
@@ -66,14 +68,97 @@ impl Maps {
     };
 }
 
-/// The textures of the head's material, one per kind; a map the material does not name (or whose
-/// file is missing) is a 1x1 neutral stand-in, so its switch changes nothing instead of breaking.
+/// One extra map of lab 9, in key order `1` to `4`: what it is called, the `.mtl` keyword that
+/// names it (the manual's extras tell students to add these lines), the file name the course's
+/// robot head gives it, and its neutral stand-in (a texel that changes nothing).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ExtraMap {
+    /// Its key.
+    pub key: char,
+    /// For messages.
+    pub name: &'static str,
+    /// What the import calls it.
+    pub kind: TextureKind,
+    /// The `.mtl` keyword.
+    pub keyword: &'static str,
+    /// The course's file name (`glava/textures/`).
+    pub course_file: &'static str,
+    neutral: [u8; 4],
+}
+
+/// The extra maps: ambient occlusion, glossiness, normal map, height (parallax).
+pub const EXTRA_MAPS: [ExtraMap; 4] = [
+    ExtraMap {
+        key: '1',
+        name: "ambient occlusion",
+        kind: TextureKind::Ambient,
+        keyword: "map_Ka",
+        course_file: "_Ao.png",
+        neutral: [255; 4],
+    },
+    ExtraMap {
+        key: '2',
+        name: "glossiness",
+        kind: TextureKind::Shininess,
+        keyword: "map_Ns",
+        course_file: "_Glossiness.png",
+        neutral: [128, 128, 128, 255],
+    },
+    ExtraMap {
+        key: '3',
+        name: "normal map",
+        kind: TextureKind::Normals,
+        keyword: "norm",
+        course_file: "_Normal.png",
+        // The tangent-space "straight up" normal (0, 0, 1) encoded as 0.5 * n + 0.5.
+        neutral: [128, 128, 255, 255],
+    },
+    ExtraMap {
+        key: '4',
+        name: "parallax (height map)",
+        kind: TextureKind::Height,
+        keyword: "map_bump",
+        course_file: "_Height.png",
+        neutral: [128, 128, 128, 255],
+    },
+];
+
+/// Where a map's file came from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum MapSource {
+    /// The material names it.
+    Material(PathBuf),
+    /// The material names none, but a file with the course's name lies beside the diffuse
+    /// texture, as in the course's own folder.
+    CourseName(PathBuf),
+    /// Neither (or the file does not load): the key has nothing to switch on.
+    Missing,
+}
+
+impl MapSource {
+    /// The map of `extra` for `material`: the material's own, else the course's file beside the
+    /// diffuse texture.
+    pub fn find(material: &MaterialData, extra: &ExtraMap) -> MapSource {
+        if let Some(path) = material.texture(extra.kind) {
+            return MapSource::Material(path.to_path_buf());
+        }
+        let beside = material
+            .texture(TextureKind::Diffuse)
+            .and_then(Path::parent)
+            .map(|dir| dir.join(extra.course_file));
+        match beside {
+            Some(path) if path.is_file() => MapSource::CourseName(path),
+            _ => MapSource::Missing,
+        }
+    }
+}
+
+/// The textures of the head's material, one per kind; a map with no file (or one that does not
+/// load) is a 1x1 neutral stand-in, so drawing never needs to ask.
 struct Textures {
     diffuse: Texture,
-    ao: Texture,
-    gloss: Texture,
-    normal: Texture,
-    height: Texture,
+    /// In the order of [`EXTRA_MAPS`].
+    extras: Vec<Texture>,
 }
 
 /// Texture units, one per map, and the sampler names set to them.
@@ -85,39 +170,112 @@ const UNITS: [(u32, &str); 5] = [
     (4, "u_height_map"),
 ];
 
+/// A texture from `path`, or `None` with a warning that names the file and what failed.
+fn load_texture(gl: &Rc<glow::Context>, path: &Path) -> Option<Texture> {
+    Texture::from_file(gl, path)
+        .map_err(|e| eprintln!("warning: {e}; the map is left out"))
+        .ok()
+}
+
 impl Textures {
-    fn load(gl: &Rc<glow::Context>, material: &MaterialData) -> anyhow::Result<Textures> {
-        let map = |kind: TextureKind, neutral: [u8; 4]| -> anyhow::Result<Texture> {
-            Ok(match material.texture(kind) {
-                Some(path) => Texture::load_or_fallback(gl, path),
-                None => Texture::solid(gl, neutral)?,
-            })
+    /// Loads the maps `sources` name (diffuse first); a source whose file fails to load becomes
+    /// [`MapSource::Missing`].
+    fn load(
+        gl: &Rc<glow::Context>,
+        diffuse: &mut Option<PathBuf>,
+        sources: &mut [MapSource; 4],
+    ) -> anyhow::Result<Textures> {
+        let diffuse_texture = match diffuse.as_deref().and_then(|p| load_texture(gl, p)) {
+            Some(t) => t,
+            None => {
+                *diffuse = None;
+                // White times nothing: with no map_Kd the switch leaves Kd (see the shader).
+                Texture::solid(gl, [255; 4])?
+            }
         };
+        let mut extras = Vec::with_capacity(4);
+        for (source, extra) in sources.iter_mut().zip(&EXTRA_MAPS) {
+            let loaded = match source {
+                MapSource::Material(p) | MapSource::CourseName(p) => load_texture(gl, p),
+                MapSource::Missing => None,
+            };
+            extras.push(match loaded {
+                Some(t) => t,
+                None => {
+                    *source = MapSource::Missing;
+                    Texture::solid(gl, extra.neutral)?
+                }
+            });
+        }
         Ok(Textures {
-            // White times nothing: with no map_Kd the switch leaves Kd (see the shader).
-            diffuse: map(TextureKind::Diffuse, [255; 4])?,
-            ao: map(TextureKind::Ambient, [255; 4])?,
-            gloss: map(TextureKind::Shininess, [128, 128, 128, 255])?,
-            // The tangent-space "straight up" normal (0, 0, 1) encoded as 0.5 * n + 0.5.
-            normal: map(TextureKind::Normals, [128, 128, 255, 255])?,
-            height: map(TextureKind::Height, [128, 128, 128, 255])?,
+            diffuse: diffuse_texture,
+            extras,
         })
     }
 
     fn bind(&self, shader: &Shader) {
-        for (texture, (unit, name)) in [
-            &self.diffuse,
-            &self.ao,
-            &self.gloss,
-            &self.normal,
-            &self.height,
-        ]
-        .into_iter()
-        .zip(UNITS)
+        for (texture, (unit, name)) in std::iter::once(&self.diffuse)
+            .chain(&self.extras)
+            .zip(UNITS)
         {
             texture.bind(unit);
             shader.set_i32(name, unit as i32);
         }
+    }
+}
+
+/// What the console says about a map the material lacks: the `.mtl` line that would add it.
+#[derive(Debug, Clone)]
+struct MissingMapHint {
+    /// The material's name (`newmtl`).
+    material: String,
+    /// Where the course keeps its maps, relative to the `.mtl`: the diffuse texture's folder.
+    folder: String,
+    /// The `.mtl` file beside the model, if there is one of the model's name.
+    mtl: Option<String>,
+}
+
+impl MissingMapHint {
+    fn new(model: &Path, material: &MaterialData) -> Self {
+        let model_dir = model.parent().unwrap_or(Path::new(""));
+        let dir = material
+            .texture(TextureKind::Diffuse)
+            .and_then(Path::parent)
+            .map(Path::to_path_buf)
+            .or_else(|| Some(model_dir.join("textures")).filter(|d| d.is_dir()));
+        // Forward slashes: the import reads them on every system (and backslashes too).
+        let folder = dir
+            .and_then(|d| d.strip_prefix(model_dir).ok().map(Path::to_path_buf))
+            .map(|rel| {
+                rel.components()
+                    .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                    .map(|c| c + "/")
+                    .collect::<String>()
+            })
+            .unwrap_or_default();
+        let mtl = model
+            .with_extension("mtl")
+            .is_file()
+            .then(|| model.with_extension("mtl"))
+            .and_then(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()));
+        MissingMapHint {
+            material: material.name.clone(),
+            folder,
+            mtl,
+        }
+    }
+
+    /// One line: what is missing and the exact line to add.
+    fn line(&self, name: &str, key: char, keyword: &str, file: &str) -> String {
+        let target = match &self.mtl {
+            Some(mtl) => format!("under `newmtl {}` in {mtl}", self.material),
+            None => format!("to material `{}` in the model's .mtl", self.material),
+        };
+        format!(
+            "{name} ({}): unavailable, the material names no {keyword} map; add the line `{keyword} {}{file}` {target}",
+            key.to_ascii_uppercase(),
+            self.folder
+        )
     }
 }
 
@@ -126,8 +284,13 @@ pub struct Vjezba9 {
     mesh: Mesh,
     /// The head's material from the `.mtl`.
     pub material: Material,
-    /// Whether the material names a `map_Kd` (without one, `T` has nothing to show).
-    pub has_diffuse_map: bool,
+    /// Which maps have a file: the switches of the others say so instead of turning on.
+    pub available: Maps,
+    /// Where each extra map came from, in the order of [`EXTRA_MAPS`].
+    pub sources: [MapSource; 4],
+    hint: MissingMapHint,
+    /// Maps whose missing-map hint was printed (it is printed once).
+    hinted: Maps,
     textures: Textures,
     /// Maps in use on the (right-hand) head.
     pub maps: Maps,
@@ -147,14 +310,43 @@ pub struct Vjezba9 {
 }
 
 impl Vjezba9 {
-    /// Imports the model, normalises it into [-1, 1]^3 (lab 4) and loads its maps.
-    fn load_head(ctx: &Ctx, path: &Path) -> anyhow::Result<(Mesh, Material, Textures, bool)> {
-        // A missing texture is only a warning; the head keeps its material colour.
-        let (mut mesh, material) = Mesh::load_with_material(ctx.gl_rc(), path)?;
-        mesh.normalize()?;
-        let textures = Textures::load(ctx.gl_rc(), &material)?;
-        let has_diffuse = material.texture(TextureKind::Diffuse).is_some();
-        Ok((mesh, Material::from(&material), textures, has_diffuse))
+    /// Switches one map, or says why it cannot be switched on.
+    fn switch(&mut self, ctx: &mut Ctx, key: char) {
+        let (name, hint) = match EXTRA_MAPS.iter().find(|e| e.key == key) {
+            Some(e) => (e.name, (e.keyword, e.course_file)),
+            None => ("diffuse texture", ("map_Kd", "_Diffuse.png")),
+        };
+        let (available, on, hinted) = match key {
+            '1' => (self.available.ao, &mut self.maps.ao, &mut self.hinted.ao),
+            '2' => (
+                self.available.gloss,
+                &mut self.maps.gloss,
+                &mut self.hinted.gloss,
+            ),
+            '3' => (
+                self.available.normal,
+                &mut self.maps.normal,
+                &mut self.hinted.normal,
+            ),
+            '4' => (
+                self.available.parallax,
+                &mut self.maps.parallax,
+                &mut self.hinted.parallax,
+            ),
+            _ => (
+                self.available.diffuse,
+                &mut self.maps.diffuse,
+                &mut self.hinted.diffuse,
+            ),
+        };
+        if available {
+            *on = !*on;
+            ctx.say(format!("{name}: {}", on_off(*on)));
+        } else if std::mem::replace(hinted, true) {
+            ctx.say(format!("{name}: unavailable"));
+        } else {
+            ctx.say(self.hint.line(name, key, hint.0, hint.1));
+        }
     }
 
     fn draw_head(&self, viewport: Viewport, maps: Maps, ctx: &Ctx) {
@@ -164,12 +356,51 @@ impl Vjezba9 {
             .camera
             .perspective_matrix(viewport.width as u32, viewport.height as u32);
         s.set_mat4("u_projection", &projection);
-        s.set_bool("u_use_diffuse_map", maps.diffuse && self.has_diffuse_map);
+        s.set_bool("u_use_diffuse_map", maps.diffuse && self.available.diffuse);
         s.set_bool("u_use_ao", maps.ao);
         s.set_bool("u_use_gloss", maps.gloss);
         s.set_bool("u_use_normal_map", maps.normal);
         s.set_bool("u_use_parallax", maps.parallax);
         self.mesh.draw();
+    }
+}
+
+/// The console's first lines: which model and maps are in use, and each map taken by the course's
+/// file name rather than from the material.
+fn say_what_was_loaded(
+    ctx: &mut Ctx,
+    model: &Path,
+    material: &str,
+    available: Maps,
+    sources: &[MapSource; 4],
+) {
+    let mut maps: Vec<&str> = Vec::new();
+    if available.diffuse {
+        maps.push("diffuse");
+    }
+    for (source, extra) in sources.iter().zip(&EXTRA_MAPS) {
+        if *source != MapSource::Missing {
+            maps.push(extra.name);
+        }
+    }
+    let maps = if maps.is_empty() {
+        "none".to_owned()
+    } else {
+        maps.join(", ")
+    };
+    ctx.say(format!(
+        "head: {} (material {material}; maps: {maps})",
+        model.display()
+    ));
+    for (source, extra) in sources.iter().zip(&EXTRA_MAPS) {
+        if let MapSource::CourseName(path) = source {
+            ctx.say(format!(
+                "{}: the material names no {} map; using {} (the course's file name beside the diffuse texture)",
+                extra.name,
+                extra.keyword,
+                path.display()
+            ));
+        }
     }
 }
 
@@ -215,18 +446,41 @@ impl Exercise for Vjezba9 {
 
     fn new(ctx: &mut Ctx) -> anyhow::Result<Self> {
         let path = ctx.model_path("glava/glava.obj")?;
-        let (mesh, material, textures, has_diffuse_map) = Self::load_head(ctx, &path)
-            .with_context(|| format!("loading the head {}", path.display()))?;
+        let loading = || format!("loading the head {}", path.display());
+        // A missing texture is only a warning; the head keeps its material colour.
+        let (mut mesh, data) =
+            Mesh::load_with_material(ctx.gl_rc(), &path).with_context(loading)?;
+        // Normalised into [-1, 1]^3 as in lab 4.
+        mesh.normalize().with_context(loading)?;
+        let mut diffuse = data.texture(TextureKind::Diffuse).map(Path::to_path_buf);
+        let mut sources = EXTRA_MAPS.map(|extra| MapSource::find(&data, &extra));
+        let textures = Textures::load(ctx.gl_rc(), &mut diffuse, &mut sources)?;
+        let has = |i: usize| sources[i] != MapSource::Missing;
+        let available = Maps {
+            diffuse: diffuse.is_some(),
+            ao: has(0),
+            gloss: has(1),
+            normal: has(2),
+            parallax: has(3),
+        };
+        say_what_was_loaded(ctx, &path, &data.name, available, &sources);
         let shader = ctx.load_shader(&["vjezba9/textured.vert", "vjezba9/textured.frag"])?;
         // The chapter's model keeps intensities in [0, 1]: a white light of full intensity, and
         // the ambient term Ia * ka with the material's own ka (0.1 in the course's .mtl).
         let light = Light::default();
         Ok(Vjezba9 {
             mesh,
-            material,
-            has_diffuse_map,
+            material: Material::from(&data),
+            available,
+            sources,
+            hint: MissingMapHint::new(&path, &data),
+            hinted: Maps::NONE,
             textures,
-            maps: Maps::BASE,
+            // The lab's task is on from the start where the material has a diffuse texture.
+            maps: Maps {
+                diffuse: available.diffuse,
+                ..Maps::NONE
+            },
             side_by_side: false,
             parallax_scale: 0.012,
             head: Transform::default(),
@@ -243,14 +497,12 @@ impl Exercise for Vjezba9 {
             return;
         }
         let Input::KeyPress(key) = event else { return };
-        let m = &mut self.maps;
         match key {
-            Key::Char('t') => m.diffuse = !m.diffuse,
-            Key::Char('1') => m.ao = !m.ao,
-            Key::Char('2') => m.gloss = !m.gloss,
-            Key::Char('3') => m.normal = !m.normal,
-            Key::Char('4') => m.parallax = !m.parallax,
-            Key::Char('v') => self.side_by_side = !self.side_by_side,
+            Key::Char(c @ ('t' | '1' | '2' | '3' | '4')) => self.switch(ctx, *c),
+            Key::Char('v') => {
+                self.side_by_side = !self.side_by_side;
+                ctx.say(format!("side by side: {}", on_off(self.side_by_side)));
+            }
             _ => {}
         }
     }

@@ -48,7 +48,7 @@ fn the_texture_adds_detail_that_flat_phong_lacks() {
     let Some(mut run) = testing::run::<Vjezba9>(Some(SIZE), "") else {
         return;
     };
-    assert!(run.exercise().has_diffuse_map, "glava.mtl names map_Kd");
+    assert!(run.exercise().available.diffuse, "glava.mtl names map_Kd");
     assert_eq!(run.exercise().maps, Maps::BASE);
     let textured = detail(&run.image);
     run.script("key t");
@@ -248,7 +248,7 @@ fn a_model_without_textures_renders_with_its_colour() {
     else {
         return;
     };
-    assert!(!run.exercise().has_diffuse_map);
+    assert!(!run.exercise().available.diffuse);
     let clear = rgb8(CLEAR);
     assert!(run.image.pixels().filter(|p| p.0 != clear).count() > 1000);
     assert_eq!(run.gl_errors(), 0);
@@ -261,4 +261,44 @@ fn golden_image() {
         return;
     };
     assert_golden("vjezba9", &run.image, Tolerance::default());
+}
+
+/// The course's own files: its `.mtl` names only `map_Kd` (Blender's export), the other maps lie
+/// beside the diffuse texture under the course's names. Every key still switches its map, and the
+/// head with all of them on, side by side, is the picture of the generated head, whose `.mtl`
+/// names every map.
+#[test]
+fn the_course_layout_head_draws_as_the_generated_one() {
+    let dir = tempfile::tempdir().expect("temporary folder");
+    let model = testing::write_course_head(dir.path());
+    let script = "key 1; key 2; key 3; key 4; key v";
+    let Some(course) = testing::run_with_model::<Vjezba9>(Some(SIZE), Some(model.clone()), script)
+    else {
+        return;
+    };
+    assert_eq!(course.exercise().maps, Maps::ALL);
+    assert!(
+        course.said(&format!("head: {}", model.display())),
+        "{:#?}",
+        course.console()
+    );
+    for name in ["_Ao.png", "_Glossiness.png", "_Normal.png", "_Height.png"] {
+        assert!(
+            course.said(name),
+            "{name} taken by its name: {:#?}",
+            course.console()
+        );
+    }
+    let course_image = course.image.clone();
+    drop(course);
+    let Some(generated) = testing::run::<Vjezba9>(Some(SIZE), script) else {
+        return;
+    };
+    assert!(
+        !generated.said("the course's file name"),
+        "the generated .mtl names every map"
+    );
+    if let Err(e) = testing::compare(&generated.image, &course_image, Tolerance::default()) {
+        panic!("the course-layout head differs from the generated one: {e}");
+    }
 }

@@ -12,7 +12,7 @@ use image::{Rgba, RgbaImage};
 use irg_core::glam::{Vec2, Vec3};
 use irg_core::scene::{Camera, Light, Transform};
 use irg_core::testing::{self, TestRun};
-use vjezba9::{Maps, Vjezba9};
+use vjezba9::{MapSource, Maps, Vjezba9};
 
 const SIZE: (u32, u32) = (240, 240);
 
@@ -43,6 +43,17 @@ fn halves(path: &Path, left: [u8; 4], right: [u8; 4]) {
 /// The quad [-1, 1]^2 in z = 0 facing +z, u along +x (or along -x when `mirrored`) and v along +y,
 /// with the material `mtl` (its lines after `newmtl`).
 fn quad(dir: &Scratch, mirrored: bool, mtl: &str) -> PathBuf {
+    quad_as(
+        dir,
+        "quad",
+        "Quad",
+        mirrored,
+        &format!("newmtl Quad\n{mtl}"),
+    )
+}
+
+/// [`quad`] written as `<name>.obj` with material `material` and the whole `.mtl` text.
+fn quad_as(dir: &Scratch, name: &str, material: &str, mirrored: bool, mtl: &str) -> PathBuf {
     let u = |x: f32| {
         if mirrored {
             (1.0 - x) / 2.0
@@ -51,7 +62,7 @@ fn quad(dir: &Scratch, mirrored: bool, mtl: &str) -> PathBuf {
         }
     };
     let corners = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
-    let mut obj = String::from("mtllib quad.mtl\nusemtl Quad\n");
+    let mut obj = format!("mtllib {name}.mtl\nusemtl {material}\n");
     for (x, y) in corners {
         obj += &format!("v {x} {y} 0\n");
     }
@@ -61,9 +72,9 @@ fn quad(dir: &Scratch, mirrored: bool, mtl: &str) -> PathBuf {
     obj += "vn 0 0 1\n";
     // Counter-clockwise seen from +z in both cases: the winding is the positions'.
     obj += "f 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n";
-    std::fs::write(dir.path("quad.obj"), obj).unwrap();
-    std::fs::write(dir.path("quad.mtl"), format!("newmtl Quad\n{mtl}")).unwrap();
-    dir.path("quad.obj")
+    std::fs::write(dir.path(&format!("{name}.obj")), obj).unwrap();
+    std::fs::write(dir.path(&format!("{name}.mtl")), mtl).unwrap();
+    dir.path(&format!("{name}.obj"))
 }
 
 /// The chapter's model, evaluated here: Ia ka ao + Id kd max(0, n.l) + Is ks max(0, r.v)^s.
@@ -370,7 +381,7 @@ fn key_t_takes_kd_from_the_texel_at_uv_and_kd_without_it() {
     let Some(mut run) = run_quad(model, Maps::BASE, front_light()) else {
         return;
     };
-    assert!(run.exercise().has_diffuse_map);
+    assert!(run.exercise().available.diffuse);
     let (eye, light) = (
         run.exercise().camera.transform.position,
         run.exercise().light,
@@ -395,4 +406,170 @@ fn key_t_takes_kd_from_the_texel_at_uv_and_kd_without_it() {
     assert_matches_where(&run, "T off: kd = Kd", near_a_border, |p, _| {
         phong(&light, &shade(Vec3::new(0.3, 0.5, 0.7)), p, Vec3::Z, eye)
     });
+}
+
+/// How a grey map is stored: the course's AO, glossiness and height maps are grayscale PNGs, but
+/// a student's tool may write them as RGB or RGBA.
+#[derive(Debug, Clone, Copy)]
+enum Layout {
+    Grey,
+    Rgb,
+    Rgba,
+}
+
+/// A 64x64 grey map, `left` for u < 0.5 and `right` for u >= 0.5, in `layout`.
+fn grey_halves(path: &Path, left: u8, right: u8, layout: Layout) {
+    let grey = |x: u32| if x < 32 { left } else { right };
+    let saved = match layout {
+        Layout::Grey => image::GrayImage::from_fn(64, 64, |x, _| image::Luma([grey(x)])).save(path),
+        Layout::Rgb => image::RgbImage::from_fn(64, 64, |x, _| image::Rgb([grey(x); 3])).save(path),
+        Layout::Rgba => RgbaImage::from_fn(64, 64, |x, _| {
+            let g = grey(x);
+            Rgba([g, g, g, 255])
+        })
+        .save(path),
+    };
+    saved.unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
+}
+
+/// The course's own layout, as Blender wrote it: `glava.obj` with material `Body`, whose
+/// `glava.mtl` names only `map_Kd textures\\_Diffuse.png` (the backslash doubled, as in the
+/// course's file), and a `textures/` folder with `_Diffuse.png`. The geometry is the quad, so the
+/// test knows each pixel's (u, v). Ka 0.6 0.5 0.4, Kd 0.3 (the diffuse texture's grey too), no
+/// specular.
+fn course_head(dir: &Scratch) -> PathBuf {
+    std::fs::create_dir_all(dir.path("textures")).unwrap();
+    image::RgbImage::from_pixel(8, 8, image::Rgb([77, 77, 77]))
+        .save(dir.path("textures/_Diffuse.png"))
+        .unwrap();
+    let mtl = "# Blender MTL File: 'glava.blend'\n# Material Count: 1\n\nnewmtl Body\n\
+               Ns 10.000000\nKa 0.600000 0.500000 0.400000\nKd 0.300000 0.300000 0.300000\n\
+               Ks 0.000000 0.000000 0.000000\nKe 0.000000 0.000000 0.000000\nNi 1.450000\n\
+               d 1.000000\nillum 2\nmap_Kd textures\\\\_Diffuse.png\n";
+    quad_as(dir, "glava", "Body", false, mtl)
+}
+
+/// The course's `.mtl` names no extra map and no file of the course's names lies beside the
+/// diffuse texture: each key says once which `.mtl` line would add its map, then only that it is
+/// unavailable, and the map stays off.
+#[test]
+fn a_map_the_course_material_does_not_name_is_reported_with_the_line_to_add() {
+    let dir = Scratch::new("course-bare");
+    let model = course_head(&dir);
+    let Some(run) = testing::run_with_model::<Vjezba9>(
+        Some(SIZE),
+        Some(model),
+        "key 1; key 1; key 2; key 3; key 4",
+    ) else {
+        return;
+    };
+    let ex = run.exercise();
+    assert!(
+        ex.available.diffuse,
+        "map_Kd with a doubled backslash is found"
+    );
+    assert_eq!(ex.maps, Maps::BASE, "no extra map is on");
+    assert!(ex.sources.iter().all(|s| *s == MapSource::Missing));
+    let console = run.console();
+    for (key, line) in [
+        (
+            '1',
+            "`map_Ka textures/_Ao.png` under `newmtl Body` in glava.mtl",
+        ),
+        ('2', "`map_Ns textures/_Glossiness.png`"),
+        ('3', "`norm textures/_Normal.png`"),
+        ('4', "`map_bump textures/_Height.png`"),
+    ] {
+        let hints: Vec<&String> = console.iter().filter(|l| l.contains(line)).collect();
+        assert_eq!(
+            hints.len(),
+            1,
+            "key {key}: the hint `{line}` once in {console:#?}"
+        );
+        assert!(
+            hints[0].contains(&format!("({key}): unavailable")),
+            "{}",
+            hints[0]
+        );
+    }
+    assert_eq!(
+        console.last().map(String::as_str),
+        Some("parallax (height map) (4): unavailable, the material names no map_bump map; add the line `map_bump textures/_Height.png` under `newmtl Body` in glava.mtl"),
+    );
+    assert!(
+        console.contains(&"ambient occlusion: unavailable".to_owned()),
+        "the second press of 1 only says so: {console:#?}"
+    );
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// The course's folder holds every map under its own name beside `_Diffuse.png`, but the `.mtl`
+/// names none: they are used, the console says which file was taken, and the AO key darkens the
+/// ambient term exactly where the (grey) AO map is dark, whether the map is stored grey, RGB or
+/// RGBA.
+#[test]
+fn the_course_file_names_are_used_when_the_material_names_no_map() {
+    for layout in [Layout::Grey, Layout::Rgb, Layout::Rgba] {
+        let dir = Scratch::new("course-maps");
+        let model = course_head(&dir);
+        grey_halves(&dir.path("textures/_Ao.png"), 64, 255, layout);
+        grey_halves(&dir.path("textures/_Glossiness.png"), 128, 128, layout);
+        grey_halves(&dir.path("textures/_Height.png"), 128, 128, layout);
+        image::RgbImage::from_pixel(8, 8, image::Rgb([128, 128, 255]))
+            .save(dir.path("textures/_Normal.png"))
+            .unwrap();
+        let shade = |ao: f32| Shade {
+            ka: Vec3::new(0.6, 0.5, 0.4),
+            kd: Vec3::splat(77.0 / 255.0),
+            ks: Vec3::ZERO,
+            shininess: 10.0,
+            ao,
+        };
+        let Some(mut run) = run_quad(model, Maps::BASE, front_light()) else {
+            return;
+        };
+        let ex = run.exercise();
+        assert_eq!(ex.available, Maps::ALL, "{layout:?}");
+        let ao = dir.0.path().join("textures").join("_Ao.png");
+        assert_eq!(ex.sources[0], MapSource::CourseName(ao.clone()));
+        let taken = format!("using {}", ao.display());
+        assert!(
+            run.said(&taken),
+            "{layout:?}: `{taken}` in {:#?}",
+            run.console()
+        );
+        let (eye, light) = (ex.camera.transform.position, ex.light);
+        for on in [false, true] {
+            if on {
+                run.script("key 1");
+                assert!(run.exercise().maps.ao);
+                assert!(run.said("ambient occlusion: on"));
+            }
+            assert_matches(&run, &format!("{layout:?}, AO {on}"), |p, u| {
+                let ao = if on && u < 0.5 { 64.0 / 255.0 } else { 1.0 };
+                phong(&light, &shade(ao), p, Vec3::Z, eye)
+            });
+        }
+    }
+}
+
+/// A map file that does not decode is left out, and its key says it is unavailable: it never
+/// stands in as a white texture, which as a normal map would tilt every normal.
+#[test]
+fn a_map_that_does_not_load_is_unavailable() {
+    let dir = Scratch::new("course-corrupt");
+    let model = course_head(&dir);
+    std::fs::write(dir.path("textures/_Normal.png"), b"not a png").unwrap();
+    let Some(run) = testing::run_with_model::<Vjezba9>(Some(SIZE), Some(model), "key 3") else {
+        return;
+    };
+    let ex = run.exercise();
+    assert!(!ex.available.normal && !ex.maps.normal);
+    assert_eq!(ex.sources[2], MapSource::Missing);
+    assert!(
+        run.said("normal map (3): unavailable"),
+        "{:#?}",
+        run.console()
+    );
+    assert_eq!(run.gl_errors(), 0);
 }
