@@ -219,6 +219,8 @@ fn gl_errors_are_counted() {
     // SAFETY: a deliberately invalid enum; GL reports it and changes nothing.
     unsafe { run.ctx().gl().enable(0xFFFF) };
     let mut run = run;
+    // The invalid enum above is the point of the test; the drop check must not fail it.
+    run.expect_gl_errors();
     run.script("frames 1");
     assert!(run.gl_errors() > 0, "an invalid enum must be counted");
 }

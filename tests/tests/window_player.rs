@@ -4,42 +4,11 @@
 //! (`cargo test -p irg-tests --test window_player -- --ignored`).
 
 use std::path::Path;
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
-
-/// Longer than any window run here takes; a run that passes it hangs.
-const TIME_LIMIT: Duration = Duration::from_secs(60);
 
 /// Runs `stamps` with `args`, in a window under Xvfb or headless; panics with its output when it
-/// fails or passes [`TIME_LIMIT`].
+/// fails.
 fn stamps(window: bool, args: &[&str]) {
-    let mut command = if window {
-        let mut c = Command::new("xvfb-run");
-        c.args(["-a", "-s", "-screen 0 640x480x24"])
-            .arg(env!("CARGO_BIN_EXE_stamps"));
-        c
-    } else {
-        let mut c = Command::new(env!("CARGO_BIN_EXE_stamps"));
-        c.arg("--headless");
-        c
-    };
-    let mut child = command
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap_or_else(|e| {
-            panic!("cannot run stamps ({e}); a window needs: apt-get install xvfb xauth")
-        });
-    let started = Instant::now();
-    while child.try_wait().expect("wait for stamps").is_none() {
-        if started.elapsed() > TIME_LIMIT {
-            let _ = child.kill();
-            panic!("stamps {args:?} (window: {window}) still runs after {TIME_LIMIT:?}");
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    let output = child.wait_with_output().expect("stamps output");
+    let output = irg_tests::run_exercise(env!("CARGO_BIN_EXE_stamps"), window, args);
     assert!(
         output.status.success(),
         "stamps {args:?} (window: {window}) failed:\n{}{}",

@@ -6,6 +6,8 @@
 //! - `bless`: rewrites the golden images from the current rendering (never under CI).
 //! - `doctor`: what OpenGL this machine offers and which system packages are missing.
 //! - `bench`: the benchmarks, each printing its ratio against a baseline measured in the same run.
+//! - `soak`: every 3D lab for 10,000 headless frames with all its controls switched; memory,
+//!   live GL objects and GL errors must stay flat.
 
 mod doctor;
 mod gen_resources;
@@ -15,7 +17,8 @@ use std::process::{Command, ExitCode};
 
 use anyhow::{bail, Context, Result};
 
-const USAGE: &str = "usage: cargo xtask <dist [BIN...] | gen-resources | bless | doctor | bench>";
+const USAGE: &str =
+    "usage: cargo xtask <dist [BIN...] | gen-resources | bless | doctor | bench | soak>";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -25,6 +28,7 @@ fn main() -> ExitCode {
         Some("bless") => bless(),
         Some("doctor") => doctor::run(&root()),
         Some("bench") => bench(),
+        Some("soak") => soak(),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())
@@ -151,6 +155,25 @@ fn bless() -> Result<()> {
     run(test)?;
     println!("Golden images rewritten in tests/golden/. Look at every changed PNG before committing (git status).");
     Ok(())
+}
+
+/// The labs' ignored `soak` tests at the full frame count (`IRG_SOAK_FRAMES` overrides it).
+fn soak() -> Result<()> {
+    let mut test = cargo();
+    // Debug, as `cargo test`: the build is already there, overflow checks and debug assertions
+    // stay on for 10,000 frames, and the frame time is llvmpipe's (optimised C) either way.
+    test.args([
+        "test",
+        "--workspace",
+        "--test",
+        "soak",
+        "--",
+        "--ignored",
+        "--nocapture",
+    ]);
+    // A soak that skips for want of OpenGL would prove nothing.
+    test.env("CI", "1");
+    run(test)
 }
 
 fn bench() -> Result<()> {

@@ -115,4 +115,59 @@ fn a_broken_edit_keeps_the_old_program_and_a_fixed_one_is_used() {
     );
     assert_ne!(run.exercise().shader.program(), first);
     assert_eq!(run.gl_errors(), 0);
+
+    // Part of this test, not a second one, because both need IRG_ASSETS for the whole process.
+    fifty_edits_in_a_row_keep_the_last_good_program_and_leak_none(&mut run, &frag);
+}
+
+/// A student saving over and over, every other save broken: each broken one keeps the last good
+/// program drawing, each good one replaces it, and the replaced and failed programs are deleted.
+fn fifty_edits_in_a_row_keep_the_last_good_program_and_leak_none(
+    run: &mut testing::TestRun<Flat>,
+    frag: &Path,
+) {
+    let before = run.live_gl_objects();
+    let colours = [
+        ("1.0, 0.0, 0.0", [255, 0, 0, 255]),
+        ("0.0, 0.0, 1.0", [0, 0, 255, 255]),
+        ("1.0, 1.0, 0.0", [255, 255, 0, 255]),
+    ];
+    let mut drawn = run.pixel(8, 8);
+    for edit in 0..50 {
+        let (text, colour) = colours[edit / 2 % colours.len()];
+        let broken = edit % 2 == 1;
+        if broken {
+            write(
+                frag,
+                &format!("#version 330 core\nout vec4 colour;\nvoid main() {{ colour = vec4({text}, 1.0) }}\n"),
+            );
+        } else {
+            write(frag, &fragment(text));
+        }
+        let rebuilt = run.ctx_mut().reload_shaders(&[frag.to_path_buf()]);
+        assert_eq!(
+            rebuilt,
+            usize::from(!broken),
+            "edit {edit} (broken: {broken})"
+        );
+        run.frame();
+        if !broken {
+            drawn = colour;
+        }
+        assert_eq!(
+            run.pixel(8, 8),
+            drawn,
+            "after edit {edit} (broken: {broken})"
+        );
+    }
+    let after = run.live_gl_objects();
+    assert_eq!(
+        after.programs, before.programs,
+        "programs leaked over 50 edits: {before} before, {after} after"
+    );
+    assert_eq!(
+        after, before,
+        "GL objects leaked over 50 edits: {before} before, {after} after"
+    );
+    assert_eq!(run.gl_errors(), 0);
 }

@@ -1,5 +1,6 @@
 //! `Texture` on an offscreen context: every pixel kind uploads and samples as the image shows it,
-//! right side up, whatever the width; a missing file gives a warning and a white stand-in.
+//! right side up, whatever the width; a missing, corrupt or folder path gives a warning and a white
+//! stand-in; an image beyond the driver's limit is scaled down to it.
 
 use std::path::{Path, PathBuf};
 
@@ -330,5 +331,237 @@ fn defaults_are_mipmapped_repeating_and_linear() {
         Texture::from_rgba8(gl, 0, 2, &[]),
         Err(irg_core::gl::TextureError::Empty { .. })
     ));
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Runs the quad exercise on `path` at `size` and returns why the texture is a stand-in.
+fn fallback_reason(path: &Path) -> Option<String> {
+    let run = testing::run_with_model::<TexturedQuad>(Some((8, 8)), Some(path.to_path_buf()), "")?;
+    let texture = &run.exercise().texture;
+    let reason = texture
+        .fallback_reason()
+        .unwrap_or_else(|| panic!("{} gave a real texture", path.display()))
+        .to_owned();
+    assert_eq!(texture.size(), (1, 1), "{reason}");
+    assert_eq!(run.pixel(4, 4), [255, 255, 255, 255], "{reason}");
+    assert_eq!(run.gl_errors(), 0, "{reason}");
+    assert!(reason.contains(&path.display().to_string()), "{reason}");
+    Some(reason)
+}
+
+/// The bytes of an encoded image of `w` x `h` flat pixels in the format the extension names.
+fn encoded(dir: &TempDir, name: &str, (w, h): (u32, u32)) -> Vec<u8> {
+    let path = dir.file(name);
+    ImageBuffer::from_fn(w, h, |x, y| {
+        Rgb(colour(x % 7, y % 3)[..3].try_into().unwrap())
+    })
+    .save(&path)
+    .unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
+    std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
+}
+
+fn write(path: &Path, bytes: &[u8]) {
+    std::fs::write(path, bytes).unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
+}
+
+#[test]
+fn corrupt_png_and_jpeg_files_fall_back_with_a_warning() {
+    let dir = TempDir::new("corrupt");
+    let png = encoded(&dir, "good.png", (64, 64));
+    let jpeg = encoded(&dir, "good.jpg", (64, 64));
+    let mut cases = Vec::new();
+    // A PNG cut off in its pixel data, and one whose pixel data is overwritten (its CRC fails).
+    cases.push(("truncated.png", png[..png.len() / 2].to_vec()));
+    let mut scribbled = png.clone();
+    let middle = scribbled.len() / 2;
+    scribbled[middle..middle + 16].fill(0xA5);
+    cases.push(("scribbled.png", scribbled));
+    // A PNG signature and nothing else, and a JPEG whose header is cut after its start marker.
+    cases.push(("signature.png", png[..8].to_vec()));
+    cases.push(("header.jpg", jpeg[..20].to_vec()));
+    // A JPEG with its markers overwritten after the start of image.
+    let mut broken = jpeg.clone();
+    broken[2..200].fill(0x00);
+    cases.push(("markers.jpg", broken));
+    for (name, bytes) in cases {
+        let path = dir.file(name);
+        write(&path, &bytes);
+        let Some(reason) = fallback_reason(&path) else {
+            return;
+        };
+        assert!(reason.contains("cannot be decoded"), "{name}: {reason}");
+    }
+}
+
+#[test]
+fn a_one_pixel_image_is_a_real_texture() {
+    let dir = TempDir::new("one");
+    for channels in [1, 3, 4] {
+        let path = dir.file(&format!("1x1-{channels}.png"));
+        let expected = write_png(&path, (1, 1), channels, 8);
+        assert_samples(&path, (1, 1), &expected, 0);
+    }
+}
+
+#[test]
+fn a_folder_as_a_texture_path_falls_back_and_says_so() {
+    let dir = TempDir::new("folder");
+    let folder = dir.file("textures.png");
+    std::fs::create_dir(&folder).unwrap_or_else(|e| panic!("cannot create a folder: {e}"));
+    let Some(reason) = fallback_reason(&folder) else {
+        return;
+    };
+    assert!(reason.contains("is a folder"), "{reason}");
+}
+
+/// The standard CRC-32 of PNG chunks, so a test can write a header by hand.
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = !0u32;
+    for &b in bytes {
+        crc ^= u32::from(b);
+        for _ in 0..8 {
+            crc = if crc & 1 == 1 {
+                (crc >> 1) ^ 0xEDB8_8320
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    !crc
+}
+
+/// A tiny PNG whose header claims `w` x `h` RGBA8 pixels (no pixel data follows).
+fn png_claiming(w: u32, h: u32) -> Vec<u8> {
+    let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
+    let mut chunk = |kind: &[u8], data: &[u8]| {
+        png.extend_from_slice(&(data.len() as u32).to_be_bytes());
+        let body: Vec<u8> = kind.iter().chain(data).copied().collect();
+        png.extend_from_slice(&body);
+        png.extend_from_slice(&crc32(&body).to_be_bytes());
+    };
+    let mut header = Vec::new();
+    header.extend_from_slice(&w.to_be_bytes());
+    header.extend_from_slice(&h.to_be_bytes());
+    header.extend_from_slice(&[8, 6, 0, 0, 0]);
+    chunk(b"IHDR", &header);
+    // The decoder looks for pixel data before it checks the size: an empty zlib stream.
+    chunk(b"IDAT", &[0x78, 0x9c, 0x03, 0x00, 0x00, 0x00, 0x00, 0x01]);
+    chunk(b"IEND", &[]);
+    png
+}
+
+#[test]
+fn an_image_too_large_for_memory_falls_back_and_gives_its_size() {
+    let dir = TempDir::new("huge");
+    // 16384x16384 RGBA8 is 1 GiB, beyond the decoder's limit: refused from the header alone, so
+    // the test costs nothing. The same holds for a small file claiming 100000x100000.
+    for (w, h) in [(16384, 16384), (100_000, 100_000)] {
+        let path = dir.file(&format!("{w}x{h}.png"));
+        write(&path, &png_claiming(w, h));
+        let Some(reason) = fallback_reason(&path) else {
+            return;
+        };
+        assert!(
+            reason.contains(&format!("is {w}x{h}, too large to decode")),
+            "{reason}"
+        );
+    }
+}
+
+/// `GL_MAX_TEXTURE_SIZE` of the driver the tests run on.
+fn max_texture_size() -> Option<u32> {
+    let run = testing::run_with_model::<TexturedQuad>(Some((1, 1)), None, "")?;
+    // SAFETY: plain query on the run's current context.
+    let max = unsafe { run.ctx().gl().get_parameter_i32(glow::MAX_TEXTURE_SIZE) };
+    Some(max as u32)
+}
+
+#[test]
+fn an_image_wider_than_the_driver_allows_is_scaled_down_keeping_its_picture() {
+    let Some(max) = max_texture_size() else {
+        return;
+    };
+    let dir = TempDir::new("wide");
+    let path = dir.file("wide.png");
+    let (w, h) = (max + 1, 2);
+    // Left half red, right half blue on the top row; green and white below: a scaled image that
+    // lost its orientation or its rows shows.
+    let quadrant = |x: u32, y: u32| -> [u8; 3] {
+        match (x < w / 2, y == 0) {
+            (true, true) => [255, 0, 0],
+            (false, true) => [0, 0, 255],
+            (true, false) => [0, 255, 0],
+            (false, false) => [255, 255, 255],
+        }
+    };
+    ImageBuffer::from_fn(w, h, |x, y| Rgb(quadrant(x, y)))
+        .save(&path)
+        .unwrap_or_else(|e| panic!("cannot write {}: {e}", path.display()));
+    let Some(run) = testing::run_with_model::<TexturedQuad>(Some((64, 8)), Some(path.clone()), "")
+    else {
+        return;
+    };
+    let texture = &run.exercise().texture;
+    assert_eq!(texture.fallback_reason(), None);
+    assert_eq!(texture.size(), (max, 2), "scaled to the limit, aspect kept");
+    assert_eq!(texture.scaled_from(), Some((w, h)));
+    for (x, y, want) in [
+        (4, 1, [255, 0, 0]),
+        (60, 1, [0, 0, 255]),
+        (4, 6, [0, 255, 0]),
+        (60, 6, [255, 255, 255]),
+    ] {
+        let got = run.pixel(x, y);
+        assert_eq!(got[..3], want, "pixel ({x},{y})");
+    }
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// A flat grey PNG of `side` x `side`, written beside `path` and then moved there, so a test
+/// that is stopped half way never leaves a broken file for the next run to trust.
+fn write_grey_png(path: &Path, side: u32) {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    use image::ImageEncoder;
+    let partial = path.with_extension(format!("{}.partial", std::process::id()));
+    let file = std::fs::File::create(&partial)
+        .unwrap_or_else(|e| panic!("cannot create {}: {e}", partial.display()));
+    let pixels = vec![200u8; side as usize * side as usize];
+    PngEncoder::new_with_quality(
+        std::io::BufWriter::new(file),
+        CompressionType::Fast,
+        // Sub turns each row into 200 and zeros, which the fast compressor squeezes (it encodes
+        // runs of zeros only): a small file, written in about a second.
+        FilterType::Sub,
+    )
+    .write_image(&pixels, side, side, image::ExtendedColorType::L8)
+    .unwrap_or_else(|e| panic!("cannot write {}: {e}", partial.display()));
+    std::fs::rename(&partial, path)
+        .unwrap_or_else(|e| panic!("cannot move {} into place: {e}", partial.display()));
+}
+
+#[test]
+fn an_image_at_the_driver_limit_uploads_as_it_is() {
+    let Some(max) = max_texture_size() else {
+        return;
+    };
+    // Grey (one byte a pixel) keeps a 16384x16384 image at 256 MiB; the file is kept in cargo's
+    // temporary folder, so it is written once per build folder.
+    let side = max.min(16384);
+    let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("grey-{side}.png"));
+    let started = std::time::Instant::now();
+    if !path.is_file() {
+        write_grey_png(&path, side);
+    }
+    eprintln!("{side}x{side} written in {:?}", started.elapsed());
+    let Some(run) = testing::run_with_model::<TexturedQuad>(Some((8, 8)), Some(path.clone()), "")
+    else {
+        return;
+    };
+    eprintln!("with the run: {:?}", started.elapsed());
+    let texture = &run.exercise().texture;
+    assert_eq!(texture.fallback_reason(), None);
+    assert_eq!(texture.size(), (side, side));
+    assert_eq!(texture.scaled_from(), None);
+    assert_eq!(run.pixel(4, 4), [200, 200, 200, 255]);
     assert_eq!(run.gl_errors(), 0);
 }

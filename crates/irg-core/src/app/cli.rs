@@ -30,16 +30,20 @@ pub struct Args {
     pub screenshot: Option<PathBuf>,
 }
 
-/// Parses `WxH` with both sides from 1 to 16384.
+/// The largest side `--size` accepts: what X11 can describe (16-bit sizes). Headless runs clamp
+/// sizes beyond the driver's own limit (typically 16384 or 32768) to it, with a message.
+const MAX_SIZE: u32 = 65535;
+
+/// Parses `WxH` with both sides from 1 to [`MAX_SIZE`].
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s
         .split_once(['x', 'X'])
         .ok_or_else(|| format!("`{s}` is not WxH (for example 900x600)"))?;
     let side = |v: &str| -> Result<u32, String> {
         match v.trim().parse::<u32>() {
-            Ok(n) if (1..=16384).contains(&n) => Ok(n),
+            Ok(n) if (1..=MAX_SIZE).contains(&n) => Ok(n),
             _ => Err(format!(
-                "`{s}`: each side must be a whole number from 1 to 16384"
+                "`{s}`: each side must be a whole number from 1 to {MAX_SIZE}"
             )),
         }
     };
@@ -69,10 +73,15 @@ mod tests {
     fn sizes() {
         assert_eq!(parse_size("900x600"), Ok((900, 600)));
         assert_eq!(parse_size("1X2"), Ok((1, 2)));
+        assert_eq!(parse_size("1x1"), Ok((1, 1)));
+        // Beyond a driver's limit is the runner's to clamp; beyond any window system's is not.
+        assert_eq!(parse_size("20000x5"), Ok((20000, 5)));
         assert!(parse_size("900").is_err());
         assert!(parse_size("0x5").is_err());
+        assert!(parse_size("0x0").is_err());
         assert!(parse_size("axb").is_err());
-        assert!(parse_size("20000x5").is_err());
+        assert!(parse_size("65536x5").is_err());
+        assert!(parse_size("-1x5").is_err());
     }
 
     #[test]

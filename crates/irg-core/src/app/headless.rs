@@ -138,6 +138,7 @@ impl<E: Exercise> HeadlessRun<E> {
         let errors = GlErrorCounter::default();
         errors.install(&mut gl);
         let gl = Rc::new(gl);
+        let size = fit_to_driver("--size", size, max_drawable(&gl));
         let target = OffscreenTarget::new(&gl, size).map_err(|source| StartError::Size {
             width: size.0,
             height: size.1,
@@ -195,6 +196,12 @@ impl<E: Exercise> HeadlessRun<E> {
         &mut self.ctx
     }
 
+    /// The address of the GL function `name` on this run's context (null when the driver lacks
+    /// it), for tests that need an entry point glow does not wrap, such as `glIsVertexArray`.
+    pub fn gl_proc_address(&self, name: &std::ffi::CStr) -> *const std::ffi::c_void {
+        self._egl._display.get_proc_address(name)
+    }
+
     /// Frames rendered so far.
     pub fn frames(&self) -> u64 {
         self.frames
@@ -216,8 +223,11 @@ impl<E: Exercise> HeadlessRun<E> {
         self.frames += 1;
     }
 
-    /// Changes the drawable size, as a window resize would.
+    /// Changes the drawable size, as a window resize would. A size beyond the driver's limits is
+    /// clamped to them with a warning, as at the start.
     pub fn resize(&mut self, width: u32, height: u32) -> Result<(), GlError> {
+        let (width, height) =
+            fit_to_driver("resize", (width, height), max_drawable(&self.gl_holder));
         if let Some(t) = self.target.as_mut() {
             t.resize(&self.gl_holder, (width, height))?;
         }
@@ -291,6 +301,45 @@ impl<E: Exercise> Drop for HeadlessRun<E> {
     }
 }
 
+/// The largest drawable the context can render into: per side the smaller of
+/// `GL_MAX_RENDERBUFFER_SIZE` (the offscreen target) and `GL_MAX_VIEWPORT_DIMS` (what a frame can
+/// cover).
+fn max_drawable(gl: &glow::Context) -> (u32, u32) {
+    use glow::HasContext;
+    let mut viewport = [0i32; 2];
+    // SAFETY: plain queries; MAX_VIEWPORT_DIMS writes two integers.
+    let renderbuffer = unsafe {
+        gl.get_parameter_i32_slice(glow::MAX_VIEWPORT_DIMS, &mut viewport);
+        gl.get_parameter_i32(glow::MAX_RENDERBUFFER_SIZE)
+    };
+    // A driver that reports nothing must not turn every size into 0x0.
+    let side = |v: i32| u32::try_from(v.min(renderbuffer)).unwrap_or(0).max(1);
+    (side(viewport[0]), side(viewport[1]))
+}
+
+/// `size` clamped to `max` (and to at least 1x1), with a one-line warning naming `what` asked
+/// for it when it changed: a picture the driver cannot make is better made smaller than not at all.
+fn fit_to_driver(
+    what: &str,
+    (width, height): (u32, u32),
+    (max_w, max_h): (u32, u32),
+) -> (u32, u32) {
+    let fitted = (width.clamp(1, max_w), height.clamp(1, max_h));
+    if fitted != (width, height) {
+        let problem = if width == 0 || height == 0 {
+            "has no pixels".to_owned()
+        } else {
+            format!("is larger than this driver's {max_w}x{max_h}")
+        };
+        log::warn!(
+            "{what} {width}x{height} {problem}; using {}x{}",
+            fitted.0,
+            fitted.1
+        );
+    }
+    fitted
+}
+
 /// `--headless`: the script, then `--frames` frames (default 1), then the screenshot, all by the
 /// same [`Player`] as a window.
 pub(crate) fn run_to_end<E: Exercise>(options: RunOptions) -> anyhow::Result<()> {
@@ -305,4 +354,19 @@ pub(crate) fn run_to_end<E: Exercise>(options: RunOptions) -> anyhow::Result<()>
         log::warn!("{errors} OpenGL error(s) during the run (RUST_LOG=debug shows them)");
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_beyond_the_driver_are_clamped_per_side() {
+        let max = (16384, 8192);
+        assert_eq!(fit_to_driver("--size", (20000, 100), max), (16384, 100));
+        assert_eq!(fit_to_driver("--size", (100, 20000), max), (100, 8192));
+        assert_eq!(fit_to_driver("--size", (16384, 8192), max), max);
+        assert_eq!(fit_to_driver("--size", (1, 1), max), (1, 1));
+        assert_eq!(fit_to_driver("--size", (0, 5), max), (1, 5));
+    }
 }

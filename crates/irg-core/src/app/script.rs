@@ -87,8 +87,12 @@ pub fn parse_script(text: &str) -> Result<Vec<Step>, ScriptError> {
             }
             "scroll" => match args {
                 [d] => match num(d) {
-                    Some(dy) => steps.push(Step::Event(Input::Scroll { dy: dy as f32 })),
-                    None => return Err(err("expects a number")),
+                    // Finite as an f64 is not enough: 1e39 becomes an infinite f32, and an
+                    // infinite scroll turns a zooming camera into NaN.
+                    Some(dy) if (dy as f32).is_finite() => {
+                        steps.push(Step::Event(Input::Scroll { dy: dy as f32 }))
+                    }
+                    _ => return Err(err("expects a number")),
                 },
                 _ => return Err(err("expects a number")),
             },
@@ -207,12 +211,231 @@ mod tests {
             ("move 1 NaN", 1, "two numbers"),
             ("click -1 3", 1, "negative"),
             ("key", 1, "one key name"),
+            ("scroll 1e39", 1, "expects a number"),
         ];
         for (script, index, problem) in cases {
             let e = parse_script(script).unwrap_err();
             assert_eq!(e.index, index, "{script}");
             assert!(e.problem.contains(problem), "{script}: {}", e.problem);
             assert!(e.to_string().contains(&format!("command {index}")));
+        }
+    }
+
+    use proptest::prelude::*;
+
+    /// The commands of a script as `parse_script` numbers them, to hold its errors against.
+    fn commands(text: &str) -> Vec<&str> {
+        text.split([';', '\n'])
+            .map(str::trim)
+            .filter(|c| !c.is_empty() && !c.starts_with('#'))
+            .collect()
+    }
+
+    /// Checks what any text may parse to: steps with finite numbers, or an error that points at
+    /// one of its commands by a 1-based index and quotes it.
+    fn holds_for(text: &str) -> Result<(), TestCaseError> {
+        match parse_script(text) {
+            Ok(steps) => {
+                for step in &steps {
+                    let ok = match step {
+                        // `move` may leave the window (a drag past its edge does); a click may not.
+                        Step::Event(Input::CursorMoved { x, y }) => x.is_finite() && y.is_finite(),
+                        Step::Event(Input::MousePress { x, y, .. })
+                        | Step::Event(Input::MouseRelease { x, y, .. }) => {
+                            x.is_finite() && y.is_finite() && *x >= 0.0 && *y >= 0.0
+                        }
+                        Step::Event(Input::MouseMotion { dx, dy }) => {
+                            dx.is_finite() && dy.is_finite()
+                        }
+                        Step::Event(Input::Scroll { dy }) => dy.is_finite(),
+                        _ => true,
+                    };
+                    prop_assert!(ok, "{text:?} gave {step:?}");
+                }
+            }
+            Err(e) => {
+                let all = commands(text);
+                prop_assert!(
+                    (1..=all.len()).contains(&e.index),
+                    "{text:?}: index {} of {} commands",
+                    e.index,
+                    all.len()
+                );
+                prop_assert_eq!(&e.command, all[e.index - 1], "{:?}", text);
+                prop_assert!(!e.problem.is_empty());
+                // The commands before the bad one are fine on their own, and their steps are
+                // held to the same rules (else a bad command late in a script hides them).
+                let before = all[..e.index - 1].join(";");
+                prop_assert!(parse_script(&before).is_ok(), "{:?}", before);
+                holds_for(&before)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Pieces of the grammar and of what it must reject, to build scripts that get past the first
+    /// word far more often than arbitrary text does.
+    fn token() -> impl Strategy<Value = String> {
+        let words = prop::sample::select(vec![
+            "click",
+            "rclick",
+            "mclick",
+            "move",
+            "mouse",
+            "scroll",
+            "key",
+            "down",
+            "up",
+            "frames",
+            "resize",
+            "screenshot",
+            "CLICK",
+            "Key",
+            "#",
+            "a",
+            "f1",
+            "f13",
+            "f0",
+            "plus",
+            "space",
+            "shift",
+            "esc",
+            "ab",
+            "NaN",
+            "inf",
+            "-inf",
+            "1e39",
+            "1e400",
+            "-0",
+            "0",
+            "-1",
+            "4294967296",
+            "16384",
+            "16385",
+            "0x10",
+            "1.5",
+            ".",
+            "",
+            "\u{0}",
+            "ß",
+            "日本",
+        ])
+        .prop_map(str::to_string);
+        let separators = prop::sample::select(vec![";", "\n", " ", "\t", "\r\n", ";;", " ; "])
+            .prop_map(str::to_string);
+        prop_oneof![
+            4 => words,
+            3 => separators,
+            2 => any::<f64>().prop_map(|v| v.to_string()),
+            2 => any::<i64>().prop_map(|v| v.to_string()),
+            1 => ".{0,4}",
+        ]
+    }
+
+    /// An argument of a command: mostly numbers, with magnitudes around the limits of f32 and
+    /// u32 (where a value that parses can still overflow), or any other piece.
+    fn argument() -> impl Strategy<Value = String> {
+        prop_oneof![
+            2 => (-1i32..2, 0u32..400).prop_map(|(sign, e)| format!("{}1e{e}", if sign < 0 { "-" } else { "" })),
+            1 => any::<u64>().prop_map(|v| v.to_string()),
+            1 => token(),
+        ]
+    }
+
+    /// A valid command and how many steps it becomes.
+    fn valid_command() -> impl Strategy<Value = (String, usize)> {
+        let coordinate = 0.0..1e6f64;
+        let delta = -1e6..1e6f64;
+        let key = prop::sample::select(vec![
+            "a",
+            "Z",
+            "7",
+            "space",
+            "plus",
+            "minus",
+            "enter",
+            "return",
+            "escape",
+            "esc",
+            "tab",
+            "backspace",
+            "shift",
+            "left",
+            "right",
+            "up",
+            "down",
+            "f1",
+            "F12",
+            "+",
+            "-",
+        ]);
+        prop_oneof![
+            (
+                prop::sample::select(vec!["click", "rclick", "mclick", "Click"]),
+                coordinate.clone(),
+                coordinate.clone()
+            )
+                .prop_map(|(c, x, y)| (format!("{c} {x} {y}"), 3)),
+            (coordinate.clone(), coordinate).prop_map(|(x, y)| (format!("move {x} {y}"), 1)),
+            (delta.clone(), delta.clone()).prop_map(|(x, y)| (format!("mouse {x}  {y}"), 1)),
+            (-1e3..1e3f64).prop_map(|d| (format!("scroll {d}"), 1)),
+            key.clone().prop_map(|k| (format!("key {k}"), 2)),
+            (prop::sample::select(vec!["down", "up", "DOWN"]), key)
+                .prop_map(|(c, k)| (format!("{c}\t{k}"), 1)),
+            (1..=u32::MAX).prop_map(|n| (format!("frames {n}"), 1)),
+            (1..=16384u32, 1..=16384u32).prop_map(|(w, h)| (format!("resize {w} {h}"), 1)),
+            "[a-z0-9_./\\\\]{1,12}".prop_map(|p| (format!("screenshot {p}"), 1)),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(512))]
+
+        #[test]
+        fn any_text_gives_steps_or_an_error_naming_one_of_its_commands(text in any::<String>()) {
+            holds_for(&text)?;
+        }
+
+        #[test]
+        fn grammar_pieces_give_steps_or_an_error_naming_one_of_their_commands(
+            tokens in prop::collection::vec(token(), 0..24),
+            glue in prop::sample::select(vec!["", " "]),
+        ) {
+            holds_for(&tokens.join(glue))?;
+        }
+
+        #[test]
+        fn commands_with_odd_arguments_give_steps_or_an_error_naming_one_of_them(
+            commands in prop::collection::vec(
+                (
+                    prop::sample::select(vec![
+                        "click", "rclick", "mclick", "move", "mouse", "scroll", "key", "down",
+                        "up", "frames", "resize", "screenshot", "#", "jump",
+                    ]),
+                    prop::collection::vec(argument(), 0..3),
+                ),
+                0..12,
+            ),
+            separator in prop::sample::select(vec![";", "\n", " ; ", "\r\n"]),
+        ) {
+            let text: Vec<String> =
+                commands.iter().map(|(word, args)| format!("{word} {}", args.join(" "))).collect();
+            holds_for(&text.join(separator))?;
+        }
+
+        #[test]
+        fn valid_commands_always_parse_into_their_steps(
+            commands in prop::collection::vec(
+                (valid_command(), prop::sample::select(vec![";", "\n", " ; ", "\n# note\n", ";\n;", "\r\n"])),
+                0..20,
+            ),
+        ) {
+            let text: String = commands.iter().map(|((c, _), sep)| format!("{c}{sep}")).collect();
+            let expected: usize = commands.iter().map(|((_, n), _)| n).sum();
+            match parse_script(&text) {
+                Ok(steps) => prop_assert_eq!(steps.len(), expected, "{:?}", text),
+                Err(e) => prop_assert!(false, "{:?}: {}", text, e),
+            }
         }
     }
 

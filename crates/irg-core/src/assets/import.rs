@@ -14,10 +14,15 @@
 //! - Texture paths from `.mtl` files are resolved by [`resolve_texture_path`] relative to the
 //!   model's folder; a texture whose file is missing is left out and reported in
 //!   [`ModelData::warnings`], so the model still renders with its material colour.
+//! - No file makes the import panic, hang or crash: russimp's panics are caught and silenced
+//!   ([`ImportError::ImporterFailed`]), the PLY and MTL shapes that crash assimp 5.2 are refused
+//!   before it reads them ([`ImportError::Damaged`]), and non-finite positions are an error.
+//!   `tests/corpus.rs` holds this over a generated corpus of broken files.
 
+use std::cell::Cell;
 use std::panic::{self, AssertUnwindSafe};
 use std::path::{Component, Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::{Mutex, Once};
 
 use glam::{Vec2, Vec3};
 use russimp::material::{Material, PropertyTypeInfo, TextureType};
@@ -69,6 +74,24 @@ pub enum ImportError {
         path: PathBuf,
         /// Assimp's own message.
         message: String,
+    },
+    /// The importer itself broke down on the file (russimp panics on names that are not UTF-8,
+    /// for example); the panic is caught and silenced, this is what the user sees instead.
+    #[error("the model importer (assimp/russimp) failed on {path}: {detail}")]
+    ImporterFailed {
+        /// The absolute path of the file.
+        path: PathBuf,
+        /// What went wrong and what to do, from the importer's own words.
+        detail: String,
+    },
+    /// The file's structure contradicts itself (a header announces more data than follows, or a
+    /// header ends early); assimp 5.2 would hang or crash on it, so it never gets the file.
+    #[error("{path} is damaged or truncated: {reason}; export or download it again")]
+    Damaged {
+        /// The absolute path of the file.
+        path: PathBuf,
+        /// What is wrong, in the file's own terms.
+        reason: String,
     },
     /// The file parsed but holds no triangles (no faces, or only points and lines).
     #[error(
@@ -280,10 +303,23 @@ pub fn load_model(path: &Path) -> Result<ModelData, ImportError> {
     let Some(path_str) = abs.to_str() else {
         return Err(ImportError::NonUtf8Path { path: abs });
     };
-    let scene = read_scene(path_str).map_err(|message| ImportError::NotAModel {
-        path: abs.clone(),
-        message,
-    })?;
+    if let Err(reason) = precheck(&abs) {
+        return Err(ImportError::Damaged { path: abs, reason });
+    }
+    let scene = match read_scene(path_str) {
+        Ok(scene) => scene,
+        // Validation words "no faces" as a broken scene; to the user it is a model without
+        // triangles, as it was before validation ran.
+        Err(SceneError::Rejected(message)) if message.contains("mNumMeshes is 0") => {
+            return Err(ImportError::NoTriangles { path: abs })
+        }
+        Err(SceneError::Rejected(message)) => {
+            return Err(ImportError::NotAModel { path: abs, message })
+        }
+        Err(SceneError::Panicked(detail)) => {
+            return Err(ImportError::ImporterFailed { path: abs, detail })
+        }
+    };
 
     let model_dir = abs.parent().unwrap_or(Path::new("")).to_path_buf();
     let mut warnings = Vec::new();
@@ -322,21 +358,156 @@ pub fn load_model(path: &Path) -> Result<ModelData, ImportError> {
     })
 }
 
-/// Runs assimp under the import lock. russimp unwraps internally while converting material
-/// properties, so a panic there is turned into an error instead of taking the program down.
-fn read_scene(path: &str) -> Result<Scene, String> {
+/// Why [`read_scene`] produced no scene.
+enum SceneError {
+    /// Assimp's own error message.
+    Rejected(String),
+    /// russimp panicked while converting assimp's data; the panic's message.
+    Panicked(String),
+}
+
+thread_local! {
+    /// Set while this thread is inside [`read_scene`]: a panic there is caught and reported as an
+    /// error, so the default hook's "thread panicked at ...russimp..." would only confuse.
+    static IMPORTING: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Chains a hook in front of whatever hook the program has, once per process. It keeps quiet
+/// only on a thread that is inside an import, so every other panic is reported as before.
+fn install_quiet_hook() {
+    static HOOK: Once = Once::new();
+    HOOK.call_once(|| {
+        let previous = panic::take_hook();
+        panic::set_hook(Box::new(move |info| {
+            if !IMPORTING.with(Cell::get) {
+                previous(info);
+            }
+        }));
+    });
+}
+
+/// Marks the current thread as importing until dropped, also when the import unwinds.
+struct Importing;
+
+impl Importing {
+    fn enter() -> Self {
+        IMPORTING.with(|flag| flag.set(true));
+        Self
+    }
+}
+
+impl Drop for Importing {
+    fn drop(&mut self) {
+        IMPORTING.with(|flag| flag.set(false));
+    }
+}
+
+/// Runs assimp under the import lock. russimp 3.2 unwraps internally (every name must be UTF-8,
+/// a `*` texture name must be a number), so its panics are caught, silenced and returned.
+fn read_scene(path: &str) -> Result<Scene, SceneError> {
+    install_quiet_hook();
     let _guard = IMPORT_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    // Validation runs before the other steps and rejects faces whose indices lie outside the
+    // mesh, which the post-processing would otherwise read out of bounds.
     let flags = vec![
+        PostProcess::ValidateDataStructure,
         PostProcess::Triangulate,
         PostProcess::JoinIdenticalVertices,
         PostProcess::SortByPrimitiveType,
         PostProcess::CalculateTangentSpace,
     ];
-    match panic::catch_unwind(AssertUnwindSafe(|| Scene::from_file(path, flags))) {
+    let outcome = {
+        let _importing = Importing::enter();
+        panic::catch_unwind(AssertUnwindSafe(|| Scene::from_file(path, flags)))
+    };
+    match outcome {
         Ok(Ok(scene)) => Ok(scene),
-        Ok(Err(e)) => Err(e.to_string()),
-        Err(_) => Err("assimp's data could not be converted (russimp panicked)".to_owned()),
+        Ok(Err(e)) => Err(SceneError::Rejected(e.to_string())),
+        Err(payload) => Err(SceneError::Panicked(panic_detail(payload.as_ref()))),
     }
+}
+
+/// A panic's message as one line, for [`ImportError::ImporterFailed`].
+fn panic_detail(payload: &(dyn std::any::Any + Send)) -> String {
+    let text = payload
+        .downcast_ref::<&str>()
+        .map(|s| (*s).to_owned())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "it stopped without a message".to_owned());
+    let first = text.lines().next().unwrap_or_default();
+    if first.contains("Utf8Error") {
+        "a name in the file (mesh, material or texture) is not UTF-8 text; save the model \
+         again with plain ASCII names"
+            .to_owned()
+    } else {
+        format!("it stopped with \"{first}\"; the file is probably damaged, export it again")
+    }
+}
+
+/// Checks what assimp 5.2 cannot survive before it sees the file, since a crash or a hang in its
+/// C++ cannot be caught. Its PLY reader loops forever on a header without `end_header` and aborts
+/// the process on a body shorter than the header announces or on a face of no corners, so PLY
+/// files (by extension or by their `ply` magic) are walked here first. Its MTL reader writes
+/// through a null material on a line before the first `newmtl`, so the material files an OBJ
+/// names are read for that. The labs' models are small, so reading them twice costs nothing.
+fn precheck(path: &Path) -> Result<(), String> {
+    let extension = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    // A read error is left to assimp, which reports it with its own words.
+    let Ok(bytes) = std::fs::read(path) else {
+        return Ok(());
+    };
+    let starts_as_ply = bytes.len() > 3 && bytes[..3] == *b"ply" && bytes[3].is_ascii_whitespace();
+    if extension.as_deref() == Some("ply") || starts_as_ply {
+        return ply::check(&bytes);
+    }
+    if extension.as_deref() == Some("obj") {
+        let dir = path.parent().unwrap_or(Path::new(""));
+        for mtl in material_files(&bytes, dir, path) {
+            if let Ok(text) = std::fs::read(&mtl) {
+                check_mtl(&text)
+                    .map_err(|reason| format!("its material file {}: {reason}", mtl.display()))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The `.mtl` files assimp may open for an OBJ: those its `mtllib` lines name (the whole rest of
+/// the line, and each word of it), and the one named like the model.
+fn material_files(obj: &[u8], dir: &Path, model: &Path) -> Vec<PathBuf> {
+    let mut files = vec![model.with_extension("mtl")];
+    for line in obj.split(|&b| b == b'\n') {
+        let line = String::from_utf8_lossy(line);
+        let Some(rest) = line.trim_start().strip_prefix("mtllib") else {
+            continue;
+        };
+        let rest = rest.trim();
+        files.push(dir.join(rest));
+        files.extend(rest.split_whitespace().map(|word| dir.join(word)));
+    }
+    files.retain(|f| f.is_file());
+    files.dedup();
+    files
+}
+
+/// Rejects any statement before the first `newmtl`: assimp 5.2 dispatches on a line's first
+/// letter and writes through its current material, which is null until a `newmtl` (a texture line,
+/// or random text starting with `m`, `b`, `d`... crashes it). Lines end where assimp ends them.
+fn check_mtl(text: &[u8]) -> Result<(), String> {
+    for line in text.split(|&b| matches!(b, b'\n' | b'\r' | b'\0' | b'\x0c')) {
+        let line = String::from_utf8_lossy(line);
+        let line = line.trim();
+        if line.starts_with("newmtl") {
+            return Ok(());
+        }
+        if !line.is_empty() && !line.starts_with('#') {
+            let shown: String = line.chars().take(40).collect();
+            return Err(format!("`{shown}` comes before the first `newmtl`"));
+        }
+    }
+    Ok(())
 }
 
 fn to_vec3(v: &russimp::Vector3D) -> Vec3 {
@@ -516,6 +687,249 @@ pub fn resolve_texture_path(model_dir: &Path, raw: &str) -> PathBuf {
         .flatten()
         .find(|p| p.exists())
         .unwrap_or(resolved)
+}
+
+/// A structural walk of a PLY file: the header, then exactly the data it announces. Values are
+/// not interpreted beyond list lengths; assimp reads them once the shape is known to be sound.
+mod ply {
+    /// How one property is stored.
+    #[derive(Clone, Copy)]
+    enum Property {
+        /// A number of this many bytes.
+        Scalar(usize),
+        /// A length of `len` bytes, then that many numbers of `item` bytes.
+        List { len: usize, item: usize },
+    }
+
+    struct Element {
+        name: String,
+        count: u64,
+        properties: Vec<Property>,
+    }
+
+    #[derive(Clone, Copy, PartialEq)]
+    enum Format {
+        Ascii,
+        Binary { little_endian: bool },
+    }
+
+    fn scalar_size(kind: &str) -> Option<usize> {
+        Some(match kind {
+            "char" | "uchar" | "int8" | "uint8" => 1,
+            "short" | "ushort" | "int16" | "uint16" => 2,
+            "int" | "uint" | "float" | "int32" | "uint32" | "float32" => 4,
+            "double" | "float64" => 8,
+            _ => return None,
+        })
+    }
+
+    /// The header's format and elements, and where the body starts.
+    fn header(bytes: &[u8]) -> Result<(Format, Vec<Element>, usize), String> {
+        let mut format = None;
+        let mut elements: Vec<Element> = Vec::new();
+        let mut pos = 0;
+        let mut first = true;
+        loop {
+            let Some(end) = bytes[pos..].iter().position(|&b| b == b'\n') else {
+                return Err("the header has no `end_header` line".to_owned());
+            };
+            let line = String::from_utf8_lossy(&bytes[pos..pos + end]);
+            pos += end + 1;
+            let words: Vec<&str> = line.split_whitespace().collect();
+            if first {
+                if words != ["ply"] {
+                    return Err("the first line is not `ply`".to_owned());
+                }
+                first = false;
+                continue;
+            }
+            match words.as_slice() {
+                [] | ["comment", ..] | ["obj_info", ..] => {}
+                ["end_header"] => break,
+                ["format", kind, _version] => {
+                    format = Some(match *kind {
+                        "ascii" => Format::Ascii,
+                        "binary_little_endian" => Format::Binary {
+                            little_endian: true,
+                        },
+                        "binary_big_endian" => Format::Binary {
+                            little_endian: false,
+                        },
+                        other => return Err(format!("unknown format `{other}`")),
+                    });
+                }
+                ["element", name, count] => {
+                    let count = count
+                        .parse()
+                        .map_err(|_| format!("element `{name}` has the count `{count}`"))?;
+                    elements.push(Element {
+                        name: (*name).to_owned(),
+                        count,
+                        properties: Vec::new(),
+                    });
+                }
+                ["property", rest @ ..] => {
+                    let Some(element) = elements.last_mut() else {
+                        return Err("a property comes before any element".to_owned());
+                    };
+                    let property = match rest {
+                        ["list", len, item, _name] => match (scalar_size(len), scalar_size(item)) {
+                            (Some(len), Some(item)) => Property::List { len, item },
+                            _ => {
+                                return Err(format!("the list property `{line}` has unknown types"))
+                            }
+                        },
+                        [kind, _name] => {
+                            Property::Scalar(scalar_size(kind).ok_or_else(|| {
+                                format!("the property `{line}` has an unknown type")
+                            })?)
+                        }
+                        _ => return Err(format!("the header line `{line}` is not a property")),
+                    };
+                    element.properties.push(property);
+                }
+                _ => return Err(format!("the header line `{}` is not PLY", line.trim())),
+            }
+        }
+        let format = format.ok_or("the header has no `format` line")?;
+        Ok((format, elements, pos))
+    }
+
+    fn short(element: &Element, index: u64) -> String {
+        format!(
+            "the header announces {} `{}` elements but the data ends at number {}",
+            element.count, element.name, index
+        )
+    }
+
+    /// Walks the body of a binary file.
+    fn binary(body: &[u8], little_endian: bool, elements: &[Element]) -> Result<(), String> {
+        let mut pos = 0usize;
+        for element in elements {
+            let fixed: Option<usize> = element
+                .properties
+                .iter()
+                .map(|p| match p {
+                    Property::Scalar(size) => Some(*size),
+                    Property::List { .. } => None,
+                })
+                .sum();
+            if let Some(size) = fixed {
+                // All scalars: one multiplication, so a huge count costs nothing.
+                let need = u64::try_from(size)
+                    .ok()
+                    .and_then(|s| s.checked_mul(element.count))
+                    .and_then(|n| usize::try_from(n).ok())
+                    .and_then(|n| n.checked_add(pos));
+                match need {
+                    Some(end) if end <= body.len() => pos = end,
+                    _ => {
+                        let done = body.len().saturating_sub(pos) / size.max(1);
+                        return Err(short(element, done as u64));
+                    }
+                }
+                continue;
+            }
+            for index in 0..element.count {
+                for property in &element.properties {
+                    let size = match *property {
+                        Property::Scalar(size) => size,
+                        Property::List { len, item } => {
+                            let Some(raw) = body.get(pos..pos + len) else {
+                                return Err(short(element, index));
+                            };
+                            let n = unsigned(raw, little_endian)
+                                .filter(|&n| n > 0 || element.name != "face")
+                                .ok_or_else(|| {
+                                    format!(
+                                        "`{}` {index} has a negative or zero length",
+                                        element.name
+                                    )
+                                })?;
+                            let items = usize::try_from(n)
+                                .ok()
+                                .and_then(|n| n.checked_mul(item))
+                                .ok_or_else(|| short(element, index))?;
+                            len + items
+                        }
+                    };
+                    pos = match pos.checked_add(size) {
+                        Some(end) if end <= body.len() => end,
+                        _ => return Err(short(element, index)),
+                    };
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// A list length as stored: 1, 2 or 4 bytes. `None` for a negative 4-byte signed length,
+    /// which the PLY types allow to be written.
+    fn unsigned(raw: &[u8], little_endian: bool) -> Option<u64> {
+        let mut value: u64 = 0;
+        let ordered: Vec<u8> = if little_endian {
+            raw.iter().rev().copied().collect()
+        } else {
+            raw.to_vec()
+        };
+        for b in ordered {
+            value = (value << 8) | u64::from(b);
+        }
+        if raw.len() >= 4 && value > i32::MAX as u64 {
+            return None;
+        }
+        Some(value)
+    }
+
+    /// Walks the body of an ASCII file: every announced number must be there and be a number.
+    fn ascii(body: &[u8], elements: &[Element]) -> Result<(), String> {
+        let text = String::from_utf8_lossy(body);
+        let mut words = text.split_ascii_whitespace();
+        // An element without properties holds no words, however many it announces.
+        for element in elements.iter().filter(|e| !e.properties.is_empty()) {
+            for index in 0..element.count {
+                for property in &element.properties {
+                    let mut number = || -> Result<f64, String> {
+                        let word = words.next().ok_or_else(|| short(element, index))?;
+                        word.parse::<f64>().map_err(|_| {
+                            format!("`{word}` in a `{}` element is not a number", element.name)
+                        })
+                    };
+                    match property {
+                        Property::Scalar(_) => {
+                            number()?;
+                        }
+                        Property::List { .. } => {
+                            let n = number()?;
+                            // A face of no corners trips an assertion in assimp's triangulation,
+                            // which aborts the process.
+                            let least = if element.name == "face" { 1.0 } else { 0.0 };
+                            if !(n >= least && n.fract() == 0.0 && n <= u32::MAX as f64) {
+                                return Err(format!(
+                                    "`{}` {index} has a list of length {n}",
+                                    element.name
+                                ));
+                            }
+                            for _ in 0..n as u64 {
+                                number()?;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether `bytes` is a PLY file whose body holds what its header announces.
+    pub(super) fn check(bytes: &[u8]) -> Result<(), String> {
+        let (format, elements, start) = header(bytes)?;
+        let body = &bytes[start..];
+        match format {
+            Format::Ascii => ascii(body, &elements),
+            Format::Binary { little_endian } => binary(body, little_endian, &elements),
+        }
+    }
 }
 
 #[cfg(test)]

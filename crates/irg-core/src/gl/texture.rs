@@ -10,7 +10,8 @@ use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 use glow::HasContext;
-use image::{ColorType, DynamicImage, ImageReader};
+use image::imageops::FilterType;
+use image::{ColorType, DynamicImage, ImageError, ImageReader, RgbaImage};
 
 use super::{flip_rows, GlError, GlObject};
 
@@ -32,6 +33,23 @@ pub enum TextureError {
         #[source]
         source: std::io::Error,
     },
+    /// The path is a folder: a `.mtl` or a lab named a folder where it meant a file in it.
+    #[error("texture path {path} is a folder, not an image file")]
+    Folder {
+        /// The path that was tried.
+        path: PathBuf,
+    },
+    /// The decoded pixels would need more memory than the decoder allows (a guard against files
+    /// that claim a huge size); GL could not hold such a texture either.
+    #[error("texture file {path} is {width}x{height}, too large to decode in memory; scale it down (a lab needs at most 4096x4096)")]
+    TooLargeToDecode {
+        /// The path of the file.
+        path: PathBuf,
+        /// Width in pixels, from the file's header.
+        width: u32,
+        /// Height in pixels, from the file's header.
+        height: u32,
+    },
     /// The file is not an image `image` can decode.
     #[error("texture file {path} cannot be decoded: {source} (PNG and JPEG are supported)")]
     Decode {
@@ -51,7 +69,8 @@ pub enum TextureError {
         /// Height in pixels.
         height: u32,
     },
-    /// Larger than `GL_MAX_TEXTURE_SIZE` of this driver.
+    /// Larger than `GL_MAX_TEXTURE_SIZE` of this driver. Files and generated data are scaled down
+    /// to fit before the upload, so this only guards the upload itself.
     #[error("texture {what} is {width}x{height}, larger than this GPU's limit of {max}x{max}; scale it down")]
     TooLarge {
         /// The file, or "generated data".
@@ -143,6 +162,7 @@ pub struct Texture {
     raw: glow::Texture,
     size: (u32, u32),
     fallback_reason: Option<String>,
+    scaled_from: Option<(u32, u32)>,
 }
 
 impl fmt::Debug for Texture {
@@ -151,6 +171,7 @@ impl fmt::Debug for Texture {
             .field("raw", &self.raw)
             .field("size", &self.size)
             .field("fallback_reason", &self.fallback_reason)
+            .field("scaled_from", &self.scaled_from)
             .finish()
     }
 }
@@ -159,42 +180,24 @@ impl Texture {
     /// Loads a PNG or JPEG file (the format is guessed from the content, not the extension).
     ///
     /// Grey and grey+alpha images become one- and two-channel textures that sample as grey;
-    /// 16-bit images keep their 16 bits.
+    /// 16-bit images keep their 16 bits. An image larger than `GL_MAX_TEXTURE_SIZE` is scaled
+    /// down to fit, keeping its aspect ratio, with a warning ([`Texture::scaled_from`]).
     pub fn from_file(gl: &Rc<glow::Context>, path: &Path) -> Result<Texture, TextureError> {
-        let reader = ImageReader::open(path).map_err(|source| match source.kind() {
-            std::io::ErrorKind::NotFound => TextureError::NotFound {
+        // A folder opens as a file on Unix and only fails when read, with a message about
+        // decoding; say what is wrong instead.
+        if path.is_dir() {
+            return Err(TextureError::Folder {
                 path: path.to_path_buf(),
-            },
-            _ => TextureError::Unreadable {
-                path: path.to_path_buf(),
-                source,
-            },
-        })?;
-        let decode_error = |source| TextureError::Decode {
-            path: path.to_path_buf(),
-            source,
-        };
-        let image = reader
-            .with_guessed_format()
-            .map_err(|e| decode_error(image::ImageError::IoError(e)))?
-            .decode()
-            .map_err(decode_error)?;
+            });
+        }
+        let image = decode(path)?;
         let what = path.display().to_string();
         // Float images (not produced by PNG or JPEG) are narrowed to what the labs sample.
-        let (image, layout) = match PixelLayout::for_color(image.color()) {
-            Some(layout) => (image, layout),
-            None => (
-                DynamicImage::ImageRgba8(image.to_rgba8()),
-                PixelLayout::RGBA8,
-            ),
+        let image = match PixelLayout::for_color(image.color()) {
+            Some(_) => image,
+            None => DynamicImage::ImageRgba8(image.to_rgba8()),
         };
-        Self::upload(
-            gl,
-            &what,
-            (image.width(), image.height()),
-            layout,
-            image.as_bytes(),
-        )
+        Self::fit_and_upload(gl, &what, image)
     }
 
     /// A texture from generated RGBA8 pixels, rows top first as in an image file (the layout of
@@ -213,6 +216,13 @@ impl Texture {
                 len: rgba.len(),
                 expected,
             });
+        }
+        if fitted_size((width, height), max_texture_size(gl)).is_some() {
+            // Rare (a generated texture beyond the driver's limit), so the copy is affordable.
+            if let Some(image) = RgbaImage::from_raw(width, height, rgba.to_vec()) {
+                let image = DynamicImage::ImageRgba8(image);
+                return Self::fit_and_upload(gl, "generated data", image);
+            }
         }
         Self::upload(
             gl,
@@ -248,6 +258,12 @@ impl Texture {
         }
     }
 
+    /// The image's own size when it was larger than `GL_MAX_TEXTURE_SIZE` and was scaled down to
+    /// [`Texture::size`]; `None` when it is uploaded at its own size.
+    pub fn scaled_from(&self) -> Option<(u32, u32)> {
+        self.scaled_from
+    }
+
     /// Why this is a stand-in ([`Texture::load_or_fallback`] failed to load the file), or `None`
     /// for a real texture.
     pub fn fallback_reason(&self) -> Option<&str> {
@@ -274,6 +290,37 @@ impl Texture {
         self.size
     }
 
+    /// Scales `image` down to the driver's limit if it is larger, with a warning naming `what`,
+    /// and uploads it. `image` has a [`PixelLayout`].
+    fn fit_and_upload(
+        gl: &Rc<glow::Context>,
+        what: &str,
+        image: DynamicImage,
+    ) -> Result<Texture, TextureError> {
+        let layout = PixelLayout::for_color(image.color()).unwrap_or(PixelLayout::RGBA8);
+        let original = (image.width(), image.height());
+        let max = max_texture_size(gl);
+        let (image, scaled_from) = match fitted_size(original, max) {
+            Some(fitted) => {
+                log::warn!("{}", scaled_message(what, original, fitted, max));
+                // Triangle: averages the texels it drops, unlike Nearest, at a fraction of the
+                // cost of Lanczos on images this large.
+                let scaled = image.resize_exact(fitted.0, fitted.1, FilterType::Triangle);
+                (scaled, Some(original))
+            }
+            None => (image, None),
+        };
+        let mut texture = Self::upload(
+            gl,
+            what,
+            (image.width(), image.height()),
+            layout,
+            image.as_bytes(),
+        )?;
+        texture.scaled_from = scaled_from;
+        Ok(texture)
+    }
+
     /// Flips `top_first` and uploads it with mipmaps; `what` names the source in errors.
     fn upload(
         gl: &Rc<glow::Context>,
@@ -289,8 +336,7 @@ impl Texture {
                 height,
             });
         }
-        // SAFETY: plain query.
-        let max = unsafe { gl.get_parameter_i32(glow::MAX_TEXTURE_SIZE) }.max(1) as u32;
+        let max = max_texture_size(gl);
         if width > max || height > max {
             return Err(TextureError::TooLarge {
                 what: what.to_owned(),
@@ -352,9 +398,80 @@ impl Texture {
                 raw,
                 size: (width, height),
                 fallback_reason: None,
+                scaled_from: None,
             })
         }
     }
+}
+
+/// Decodes `path`, telling a file too large for memory apart from one that is not an image.
+fn decode(path: &Path) -> Result<DynamicImage, TextureError> {
+    let open = || {
+        ImageReader::open(path).map_err(|source| match source.kind() {
+            std::io::ErrorKind::NotFound => TextureError::NotFound {
+                path: path.to_path_buf(),
+            },
+            _ => TextureError::Unreadable {
+                path: path.to_path_buf(),
+                source,
+            },
+        })
+    };
+    let decode_error = |source| TextureError::Decode {
+        path: path.to_path_buf(),
+        source,
+    };
+    let image = open()?
+        .with_guessed_format()
+        .map_err(|e| decode_error(ImageError::IoError(e)))?
+        .decode();
+    match image {
+        Ok(image) => Ok(image),
+        // The decoder's own limit (512 MiB) keeps a small file that claims a huge size from
+        // exhausting memory; the header it read is enough to say how large it is.
+        Err(ImageError::Limits(limit)) => {
+            let header = open()?
+                .with_guessed_format()
+                .map_err(|e| decode_error(ImageError::IoError(e)))?;
+            match header.into_dimensions() {
+                Ok((width, height)) => Err(TextureError::TooLargeToDecode {
+                    path: path.to_path_buf(),
+                    width,
+                    height,
+                }),
+                Err(_) => Err(decode_error(ImageError::Limits(limit))),
+            }
+        }
+        Err(e) => Err(decode_error(e)),
+    }
+}
+
+/// `GL_MAX_TEXTURE_SIZE`, at least 1 so a broken driver cannot make every size "too large" by 0.
+fn max_texture_size(gl: &glow::Context) -> u32 {
+    // SAFETY: plain query.
+    let max = unsafe { gl.get_parameter_i32(glow::MAX_TEXTURE_SIZE) };
+    u32::try_from(max).unwrap_or(0).max(1)
+}
+
+/// The size `size` is scaled down to so that no side exceeds `max`, keeping the aspect ratio and
+/// at least one pixel per side; `None` when it already fits.
+fn fitted_size((width, height): (u32, u32), max: u32) -> Option<(u32, u32)> {
+    let longest = width.max(height);
+    if longest <= max {
+        return None;
+    }
+    let side = |v: u32| {
+        let scaled = (u64::from(v) * u64::from(max) + u64::from(longest) / 2) / u64::from(longest);
+        // The longest side becomes exactly `max`, so the result fits in u32.
+        (scaled as u32).clamp(1, max)
+    };
+    Some((side(width), side(height)))
+}
+
+fn scaled_message(what: &str, (w, h): (u32, u32), (nw, nh): (u32, u32), max: u32) -> String {
+    format!(
+        "texture {what} is {w}x{h}, larger than this driver's limit of {max}x{max}; scaled down to {nw}x{nh}"
+    )
 }
 
 impl Drop for Texture {
@@ -412,6 +529,23 @@ mod tests {
             assert_eq!(l.swizzle.is_some(), color.channel_count() <= 2, "{color:?}");
         }
         assert_eq!(PixelLayout::for_color(ColorType::Rgb32F), None);
+    }
+
+    #[test]
+    fn sizes_beyond_the_limit_keep_their_aspect_and_at_least_one_pixel() {
+        assert_eq!(fitted_size((16384, 16384), 16384), None);
+        assert_eq!(fitted_size((1, 1), 16384), None);
+        assert_eq!(fitted_size((32768, 4), 16384), Some((16384, 2)));
+        assert_eq!(fitted_size((16385, 2), 16384), Some((16384, 2)));
+        assert_eq!(fitted_size((2, 16385), 16384), Some((2, 16384)));
+        assert_eq!(fitted_size((100_000, 1), 16384), Some((16384, 1)));
+        assert_eq!(fitted_size((1, u32::MAX), 16384), Some((1, 16384)));
+        assert_eq!(fitted_size((3000, 2000), 1024), Some((1024, 683)));
+        let message = scaled_message("a/b.png", (32768, 4), (16384, 2), 16384);
+        assert_eq!(
+            message,
+            "texture a/b.png is 32768x4, larger than this driver's limit of 16384x16384; scaled down to 16384x2"
+        );
     }
 
     #[test]

@@ -11,6 +11,15 @@ use image::{Rgba, RgbaImage};
 
 use crate::app::{parse_script, Exercise, HeadlessRun, StartError, Step};
 
+mod monkey;
+mod soak;
+
+pub use monkey::{finite, keys_of, monkey, sane, Finite, MONKEY_FRAMES, MONKEY_SIZE};
+pub use soak::{
+    control_switches, soak, GlObjectCounts, SoakReport, PROBED_GL_NAMES, SOAK_BASELINE_ENV,
+    SOAK_FRAMES_ENV, SOAK_RSS_GROWTH,
+};
+
 static GL_LOCK: Mutex<()> = Mutex::new(());
 
 thread_local! {
@@ -23,12 +32,25 @@ pub struct TestRun<E: Exercise> {
     run: HeadlessRun<E>,
     /// The last frame, right side up.
     pub image: RgbaImage,
+    /// Set by [`TestRun::expect_gl_errors`]: the drop check then lets errors pass.
+    gl_errors_expected: bool,
     _lock: MutexGuard<'static, ()>,
 }
 
 impl<E: Exercise> Drop for TestRun<E> {
     fn drop(&mut self) {
         HOLDS_LOCK.with(|h| h.set(false));
+        // Errors made after the last frame (by the test's own GL calls) have not been polled yet.
+        self.run.ctx().poll_errors();
+        let errors = self.gl_errors();
+        // A second panic while unwinding would abort and hide the first failure.
+        if errors > 0 && !self.gl_errors_expected && !std::thread::panicking() {
+            panic!(
+                "{}: the run reported {errors} GL error(s); run the test with RUST_LOG=debug to see \
+                 each message, or call `expect_gl_errors()` if the test provokes them on purpose",
+                E::TITLE
+            );
+        }
     }
 }
 
@@ -79,6 +101,17 @@ impl<E: Exercise> TestRun<E> {
     /// GL errors during the run so far.
     pub fn gl_errors(&self) -> u32 {
         self.ctx().gl_errors()
+    }
+
+    /// Lets this run end with GL errors: for tests that provoke them on purpose. Without it a run
+    /// that saw any GL error fails when it is dropped.
+    pub fn expect_gl_errors(&mut self) {
+        self.gl_errors_expected = true;
+    }
+
+    /// Counts the live GL objects of the run's context by probing names (see [`GlObjectCounts`]).
+    pub fn live_gl_objects(&self) -> GlObjectCounts {
+        GlObjectCounts::probe(self.ctx().gl(), |name| self.run.gl_proc_address(name))
     }
 
     /// The exercise and the runtime context together, to call an exercise's method that takes
@@ -144,6 +177,7 @@ pub fn run_with_model<E: Exercise>(
     let mut test_run = TestRun {
         run,
         image: RgbaImage::new(1, 1),
+        gl_errors_expected: false,
         _lock: lock,
     };
     test_run
@@ -174,6 +208,63 @@ impl Default for Tolerance {
             channel: 8,
             budget: 0.005,
         }
+    }
+}
+
+/// Runs a program to its end with stdout and stderr captured, as `Command::output` does, but kills
+/// it and panics naming `what` when it runs longer than `limit`: a program that hangs fails its
+/// test instead of stalling the whole run.
+pub fn output_within(
+    command: &mut std::process::Command,
+    limit: std::time::Duration,
+    what: &str,
+) -> std::process::Output {
+    use std::io::Read;
+    use std::process::Stdio;
+    let mut child = command
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot start {what}: {e}"));
+    // Read both pipes while waiting: a child that fills a pipe would otherwise block forever.
+    let drain = |pipe: Option<Box<dyn Read + Send>>| {
+        std::thread::spawn(move || {
+            let mut bytes = Vec::new();
+            if let Some(mut pipe) = pipe {
+                let _ = pipe.read_to_end(&mut bytes);
+            }
+            bytes
+        })
+    };
+    let stdout = drain(
+        child
+            .stdout
+            .take()
+            .map(|p| Box::new(p) as Box<dyn Read + Send>),
+    );
+    let stderr = drain(
+        child
+            .stderr
+            .take()
+            .map(|p| Box::new(p) as Box<dyn Read + Send>),
+    );
+    let started = std::time::Instant::now();
+    let status = loop {
+        match child.try_wait() {
+            Ok(Some(status)) => break status,
+            Ok(None) if started.elapsed() > limit => {
+                let _ = child.kill();
+                let _ = child.wait();
+                panic!("{what} still ran after {limit:?} and was killed");
+            }
+            Ok(None) => std::thread::sleep(std::time::Duration::from_millis(20)),
+            Err(e) => panic!("cannot wait for {what}: {e}"),
+        }
+    };
+    std::process::Output {
+        status,
+        stdout: stdout.join().unwrap_or_default(),
+        stderr: stderr.join().unwrap_or_default(),
     }
 }
 
@@ -532,6 +623,41 @@ pub fn report_frame_time<E: Exercise>(size: (u32, u32), script: &str, frames: u3
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[cfg(unix)]
+    #[test]
+    fn a_program_is_waited_for_and_a_hang_is_killed() {
+        use std::process::Command;
+        use std::time::{Duration, Instant};
+        let out = output_within(
+            Command::new("sh").args(["-c", "echo out; echo err >&2; exit 3"]),
+            Duration::from_secs(10),
+            "sh",
+        );
+        assert_eq!(out.status.code(), Some(3));
+        assert_eq!(
+            (&out.stdout[..], &out.stderr[..]),
+            (&b"out\n"[..], &b"err\n"[..])
+        );
+        let started = Instant::now();
+        let hang = std::panic::catch_unwind(|| {
+            output_within(
+                Command::new("sleep").arg("30"),
+                Duration::from_millis(200),
+                "sleep",
+            )
+        });
+        let message = hang.expect_err("a hang fails");
+        let message = message
+            .downcast_ref::<String>()
+            .cloned()
+            .unwrap_or_default();
+        assert!(message.contains("sleep still ran after"), "{message}");
+        assert!(
+            started.elapsed() < Duration::from_secs(5),
+            "killed, not waited for"
+        );
+    }
 
     #[test]
     fn comparison_matches_within_a_pixel_and_counts_against_drawn_pixels() {
