@@ -3,6 +3,7 @@
 //! `src/bin/clock.rs` (the runtime's clock) and `src/bin/stamps.rs` (one script in a window and
 //! headless).
 
+use std::path::Path;
 use std::process::{Command, Output};
 use std::time::Duration;
 
@@ -24,4 +25,26 @@ pub fn run_exercise(exe: &str, window: bool, args: &[&str]) -> Output {
     command.args(args);
     let what = format!("{exe} {args:?} (window: {window}; a window needs xvfb and xauth)");
     irg_core::testing::output_within(&mut command, TIME_LIMIT, &what)
+}
+
+/// The arguments of a scripted run of `stamps` at 120x80: the script, then 2 frames and the
+/// screenshot `end`.
+pub fn scripted<'a>(script: &'a str, end: &'a str) -> [&'a str; 8] {
+    [
+        "--size",
+        "120x80",
+        "--input",
+        script,
+        "--frames",
+        "2",
+        "--screenshot",
+        end,
+    ]
+}
+
+/// A picture a run wrote; a file that is not there fails the test, naming it.
+pub fn picture(path: &Path) -> image::RgbaImage {
+    image::open(path)
+        .unwrap_or_else(|e| panic!("{} was not written: {e}", path.display()))
+        .to_rgba8()
 }

@@ -6,6 +6,8 @@
 use std::path::Path;
 use std::process::Output;
 
+use irg_tests::{picture, scripted};
+
 /// Runs `stamps` with `args` (in a window under Xvfb, or headless) and returns its output.
 fn stamps(window: bool, args: &[&str]) -> Output {
     irg_tests::run_exercise(env!("CARGO_BIN_EXE_stamps"), window, args)
@@ -38,12 +40,6 @@ fn stamps_ok(window: bool, args: &[&str]) -> Option<Output> {
         "stamps {args:?} (window: {window}) failed:\n{all}"
     );
     Some(output)
-}
-
-fn picture(path: &Path) -> image::RgbaImage {
-    image::open(path)
-        .unwrap_or_else(|e| panic!("{} was not written: {e}", path.display()))
-        .to_rgba8()
 }
 
 #[test]
@@ -114,19 +110,7 @@ fn one_by_one_and_back(dir: &Path, window: bool) -> Option<(image::RgbaImage, im
         "key c; resize 1 1; frames 2; screenshot {}; resize 120 80; frames 2; click 20 30",
         one.display()
     );
-    stamps_ok(
-        window,
-        &[
-            "--size",
-            "120x80",
-            "--input",
-            &script,
-            "--frames",
-            "2",
-            "--screenshot",
-            &end.to_string_lossy(),
-        ],
-    )?;
+    stamps_ok(window, &scripted(&script, &end.to_string_lossy()))?;
     Some((picture(&one), picture(&end)))
 }
 

@@ -3,7 +3,7 @@
 //! marks each kind of input at an exact pixel. `.ci/run` runs it
 //! (`cargo test -p irg-tests --test window_player -- --ignored`).
 
-use std::path::Path;
+use irg_tests::{picture, scripted};
 
 /// Runs `stamps` with `args`, in a window under Xvfb or headless; panics with its output when it
 /// fails.
@@ -15,12 +15,6 @@ fn stamps(window: bool, args: &[&str]) {
         String::from_utf8_lossy(&output.stdout),
         String::from_utf8_lossy(&output.stderr)
     );
-}
-
-fn picture(path: &Path) -> image::RgbaImage {
-    image::open(path)
-        .unwrap_or_else(|e| panic!("{} was not written: {e}", path.display()))
-        .to_rgba8()
 }
 
 #[test]
@@ -37,19 +31,7 @@ fn a_script_gives_the_same_pictures_in_a_window_and_headless() {
             shot(runner, "b").display(),
         );
         let end = shot(runner, "end");
-        stamps(
-            window,
-            &[
-                "--size",
-                "120x80",
-                "--input",
-                &script,
-                "--frames",
-                "2",
-                "--screenshot",
-                &end.to_string_lossy(),
-            ],
-        );
+        stamps(window, &scripted(&script, &end.to_string_lossy()));
     }
     for name in ["a", "b", "end"] {
         let (w, h) = (
