@@ -17,7 +17,7 @@ mod soak;
 pub use monkey::{finite, keys_of, monkey, sane, Finite, MONKEY_FRAMES, MONKEY_SIZE};
 pub use soak::{
     control_switches, soak, GlObjectCounts, SoakReport, PROBED_GL_NAMES, SOAK_BASELINE_ENV,
-    SOAK_FRAMES_ENV, SOAK_RSS_GROWTH,
+    SOAK_FRAMES_ENV, SOAK_RSS_GROWTH, SOAK_RSS_GROWTH_ENV,
 };
 
 static GL_LOCK: Mutex<()> = Mutex::new(());

@@ -123,6 +123,23 @@ pub const SOAK_FRAMES_ENV: &str = "IRG_SOAK_FRAMES";
 pub const SOAK_BASELINE_ENV: &str = "IRG_SOAK_BASELINE";
 /// How much resident memory may grow from the baseline to the end of a soak.
 pub const SOAK_RSS_GROWTH: f64 = 0.05;
+/// A different allowed growth (a fraction, e.g. `0.25`): `IRG_SOAK_RSS_GROWTH`. A short soak
+/// needs more room, because llvmpipe compiles and keeps a shader variant for each combination of
+/// state it meets for the first time, and a short baseline comes before many of them.
+pub const SOAK_RSS_GROWTH_ENV: &str = "IRG_SOAK_RSS_GROWTH";
+
+/// The allowed growth of resident memory: [`SOAK_RSS_GROWTH_ENV`], else [`SOAK_RSS_GROWTH`].
+fn rss_growth() -> f64 {
+    match std::env::var(SOAK_RSS_GROWTH_ENV) {
+        Ok(v) => v
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|g| g.is_finite() && *g >= 0.0)
+            .unwrap_or_else(|| panic!("{SOAK_RSS_GROWTH_ENV}={v} is not a fraction such as 0.25")),
+        Err(_) => SOAK_RSS_GROWTH,
+    }
+}
 
 /// What a soak measured (see [`soak`]).
 #[derive(Debug, Clone)]
@@ -387,13 +404,14 @@ pub fn soak<E: Exercise>(size: (u32, u32), setup: &str) -> Option<SoakReport> {
         grown.join(", ")
     );
     if let (Some(b), Some(e)) = (rss_peak, rss_end) {
+        let growth = rss_growth();
         assert!(
-            e as f64 <= b as f64 * (1.0 + SOAK_RSS_GROWTH),
+            e as f64 <= b as f64 * (1.0 + growth),
             "soak {}: resident memory grew from a peak of {:.1} MiB up to frame {baseline_frame} to {:.1} MiB after frame {frames}, more than {} %",
             E::TITLE,
             mib(b),
             mib(e),
-            SOAK_RSS_GROWTH * 100.0
+            growth * 100.0
         );
     }
     Some(report)
