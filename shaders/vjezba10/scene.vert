@@ -24,7 +24,11 @@ void main()
     v_normal = u_normal_matrix * a_normal;
     v_uv = a_uv;
     for (int i = 0; i < 3; i++) {
+        // BEGIN SOLUTION
+        // task: pass 2 also hands on V'1 = pIzvor * vIzvor * mObjekt * V of every spotlight, for the shadow test (10.2, formula 10.1)
+        // starter: v_light_clip[i] = vec4(0.0, 0.0, 0.0, 1.0);
         v_light_clip[i] = u_light_projection[i] * u_light_view[i] * world;
+        // END SOLUTION
     }
     gl_Position = u_projection * u_view * world;
 }

@@ -9,6 +9,8 @@ uniform float u_width;
 
 void main()
 {
+    // BEGIN SOLUTION
+    // task: extra (0.3 points): thick lines: turn each segment into a quad u_width pixels wide, with square caps (lab 3, extra tasks; glLineWidth above 1 is optional in the core profile)
     vec2 a = gl_in[0].gl_Position.xy;
     vec2 b = gl_in[1].gl_Position.xy;
     // Directions are measured in pixels: NDC units differ along x and y in a non-square window.
@@ -28,4 +30,5 @@ void main()
     gl_Position = vec4(b + along - across, 0.0, 1.0);
     EmitVertex();
     EndPrimitive();
+    // END SOLUTION
 }

@@ -4,13 +4,16 @@
 // division would be an orthographic decision in a perspective picture, wrong for faces nearly
 // edge-on. A vertex at or behind the eye (w <= 0) would be mirrored by the division; then the
 // sign of det(x y w) decides, which is the orientation of the part that survives clipping (the
-// same rule as irg-core's is_front_facing_clip).
+// same rule as vjezba6's culling::is_front_facing_clip).
 layout (triangles) in;
 layout (line_strip, max_vertices = 4) out;
 uniform bool u_cull;
 
 bool front_facing(vec4 a, vec4 b, vec4 c)
 {
+    // BEGIN SOLUTION
+    // task: lab 6 (6.3), algorithm 3 in projection space: whether the triangle runs counter-clockwise on the screen, after dividing by w
+    // starter: return true;
     if (a.w > 0.0 && b.w > 0.0 && c.w > 0.0) {
         vec2 p = a.xy / a.w;
         vec2 q = b.xy / b.w;
@@ -20,6 +23,7 @@ bool front_facing(vec4 a, vec4 b, vec4 c)
         return e1.x * e2.y - e1.y * e2.x > 0.0;
     }
     return determinant(mat3(a.xyw, b.xyw, c.xyw)) > 0.0;
+    // END SOLUTION
 }
 
 void main()

@@ -14,10 +14,13 @@ uniform bool u_cull;
 
 void main()
 {
+    // BEGIN SOLUTION
+    // task: lab 6 (6.3), algorithm 1 or 2 in scene space: when u_cull is on, return without emitting anything for a back face (the eye below the triangle's plane)
     vec3 n = cross(v_world[1] - v_world[0], v_world[2] - v_world[0]);
     if (u_cull && dot(n, u_eye - v_world[0]) <= 0.0) {
         return;
     }
+    // END SOLUTION
     mat4 pv = u_projection * u_view;
     for (int i = 0; i < 4; i++) {
         gl_Position = pv * vec4(v_world[i % 3], 1.0);

@@ -19,6 +19,8 @@ out vec3 v_color;
 
 void main()
 {
+    // BEGIN SOLUTION
+    // task: the cubic Bezier curve of the primitive's four points, u_samples points at uniform t as a line_strip; with u_interpolate the four are points the curve passes through, its control polygon solved here by R = B^-1 P (7.2, extra task 3, 1.0 point)
     vec3 p0 = gl_in[0].gl_Position.xyz;
     vec3 p1 = gl_in[1].gl_Position.xyz;
     vec3 p2 = gl_in[2].gl_Position.xyz;
@@ -43,4 +45,5 @@ void main()
         EmitVertex();
     }
     EndPrimitive();
+    // END SOLUTION
 }

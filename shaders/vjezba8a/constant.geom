@@ -17,8 +17,13 @@ void main()
     vec3 a = v_world[0];
     vec3 b = v_world[1];
     vec3 c = v_world[2];
+    // BEGIN SOLUTION
+    // task: constant shading: the normal of the triangle's plane from its three vertices (counter-clockwise seen from outside) and its centre, the mean of the vertices, where the Phong model is evaluated once for the whole triangle (8.2.1)
+    // starter: vec3 normal = vec3(0.0);
+    // starter: vec3 centre = a;
     vec3 normal = cross(b - a, c - a);
     vec3 centre = (a + b + c) / 3.0;
+    // END SOLUTION
     vec3 color = u_random_colors ? face_color(gl_PrimitiveIDIn) : shade(centre, normal);
     for (int i = 0; i < 3; ++i) {
         gl_Position = gl_in[i].gl_Position;

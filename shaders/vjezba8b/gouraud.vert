@@ -16,6 +16,10 @@ vec3 shade(vec3 point, vec3 normal);
 void main()
 {
     vec4 world = u_model * vec4(a_position, 1.0);
+    // BEGIN SOLUTION
+    // task: Gouraud shading: the whole Phong model per vertex, with the vertex normal taken to world space by the normal matrix; the rasteriser interpolates the colours (8.2.2)
+    // starter: v_color = shade(world.xyz, vec3(0.0));
     v_color = shade(world.xyz, u_normal_matrix * a_normal);
+    // END SOLUTION
     gl_Position = u_projection * u_view * world;
 }

@@ -14,6 +14,10 @@ void main()
 {
     vec4 world = u_model * vec4(a_position, 1.0);
     v_world = world.xyz;
+    // BEGIN SOLUTION
+    // task: Phong shading: the vertex normal to world space by the normal matrix, for the rasteriser to interpolate; the fragment shader evaluates the Phong model with it (8.2.3, Naputci)
+    // starter: v_normal = vec3(0.0);
     v_normal = u_normal_matrix * a_normal;
+    // END SOLUTION
     gl_Position = u_projection * u_view * world;
 }

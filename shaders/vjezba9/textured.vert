@@ -26,6 +26,10 @@ void main()
     v_tangent = mat3(u_model) * a_tangent.xyz;
     // -1 where the texture is mirrored: the bitangent is then -(N x T).
     v_handedness = a_tangent.w;
+    // BEGIN SOLUTION
+    // task: the UV coordinates of the vertex (attribute 2) on to the fragment shader, interpolated over the triangle (9.1)
+    // starter: v_uv = vec2(0.0);
     v_uv = a_uv;
+    // END SOLUTION
     gl_Position = u_projection * u_view * world;
 }

@@ -23,6 +23,7 @@ const LAYERS: &[(&str, u8)] = &[
     ("math", 0),
     ("geometry", 0),
     ("assets", 0),
+    ("missing", 0),
     ("gl", 1),
     ("scene", 2),
     ("app", 3),

@@ -8,17 +8,25 @@
 //! - `bench`: the benchmarks, each printing its ratio against a baseline measured in the same run.
 //! - `soak`: every 3D lab for 10,000 headless frames with all its controls switched; memory,
 //!   live GL objects and GL errors must stay flat.
+//! - `starter OUT [--labs a,b]`: the students' workspace, made from this one. // teacher only
+//! - `starter-check`: the starter builds, runs, and fails its tests where work is left. // teacher only
 
+mod course; // teacher only
 mod doctor;
 mod gen_resources;
+mod starter; // teacher only
+mod starter_check; // teacher only
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 use anyhow::{bail, Context, Result};
 
-const USAGE: &str =
-    "usage: cargo xtask <dist [BIN...] | gen-resources | bless | doctor | bench | soak>";
+const USAGE: &str = concat!(
+    "usage: cargo xtask <dist [BIN...] | gen-resources | bless | doctor | bench | soak",
+    " | starter OUT [--labs vjezba1,vjezba2] | starter-check", // teacher only
+    ">"
+);
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -29,6 +37,8 @@ fn main() -> ExitCode {
         Some("doctor") => doctor::run(&root()),
         Some("bench") => bench(),
         Some("soak") => soak(),
+        Some("starter") => starter::run(&root(), &args[1..]), // teacher only
+        Some("starter-check") => starter_check::run(&root()), // teacher only
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())
@@ -178,7 +188,7 @@ fn soak() -> Result<()> {
 
 fn bench() -> Result<()> {
     let mut criterion = cargo();
-    criterion.args(["bench", "-p", "irg-core"]);
+    criterion.args(["bench", "-p", "irg-core", "-p", "vjezba2"]);
     run(criterion)?;
     let mut frames = cargo();
     frames.args([

@@ -9,6 +9,7 @@ pub mod geometry;
 pub mod gl;
 pub mod input;
 pub mod math;
+pub mod missing;
 pub mod raster;
 pub mod scene;
 pub mod testing;

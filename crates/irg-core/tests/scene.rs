@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use irg_core::app::{Ctx, Exercise};
 use irg_core::assets::Assets;
-use irg_core::geometry::{classify_point_convex, planes_of, BodyPoint};
+use irg_core::geometry::face_normal;
 use irg_core::gl::Shader;
 use irg_core::glam::{Mat4, Quat, Vec3};
 use irg_core::scene::{DrawStats, Mesh, Object, Renderer};
@@ -87,21 +87,15 @@ fn kocka_has_eight_vertices_and_twelve_outward_triangles() {
     distinct.sort_by(|a, b| a.to_array().partial_cmp(&b.to_array()).unwrap());
     distinct.dedup();
     assert_eq!(distinct.len(), 8, "{distinct:?}");
-    // Outward normals (formula 4.2 on counter-clockwise faces) put the centre below every plane.
-    let planes = planes_of(mesh.positions(), mesh.indices()).unwrap();
-    assert_eq!(planes.len(), 12);
+    // Outward normals (formula 4.2 on counter-clockwise faces): the centre lies half the cube's
+    // size behind every face. (Lab 4's plane test on this cube is in vjezba4's tests.)
     let centre = mesh.bounding_box().unwrap().centre();
     assert_eq!(centre, Vec3::splat(0.5));
-    for (k, plane) in planes.iter().enumerate() {
-        assert!(
-            plane.signed_distance(centre) < -0.49,
-            "triangle {k} faces inwards: {plane:?}"
-        );
+    for (k, t) in mesh.indices().chunks_exact(3).enumerate() {
+        let [a, b, c] = [0, 1, 2].map(|i| mesh.positions()[t[i] as usize]);
+        let behind = face_normal(a, b, c).dot(centre - a);
+        assert!(behind < -0.49, "triangle {k} faces inwards: {t:?}");
     }
-    assert_eq!(
-        classify_point_convex(&planes, centre, 1e-5),
-        BodyPoint::Inside
-    );
     drop(mesh);
     assert_eq!(run.gl_errors(), 0);
 }

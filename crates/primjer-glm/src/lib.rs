@@ -1,11 +1,13 @@
 //! primjerGLM of the course template, in Rust: what glam (the Rust counterpart of GLM) does with
 //! vectors and matrices, and the refresher chapter's task: a 3 x 3 linear system and barycentric
-//! coordinates, both solved with the inverse matrix (`irg_core::math`).
+//! coordinates, both solved with the inverse matrix ([`solve3`], [`barycentric`]; the student writes
+//! them), and [`solve_n`], the n x n solver lab 7's extra task uses.
 //!
 //! Everything is produced as text by [`run`], so tests can check the program's output; the binary
 //! only reads the input and prints.
 
 mod input;
+mod solve;
 
 use std::fmt::Write as _;
 use std::io::{IsTerminal, Read};
@@ -14,9 +16,9 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use irg_core::glam::{Mat3, Vec3};
-use irg_core::math::{barycentric, solve3, MathError};
 
 pub use input::{default_problems, parse, InputError, Problem};
+pub use solve::{barycentric, solve3, solve_n, Barycentric, SolveError};
 
 /// Why the program could not do its work.
 #[derive(Debug, thiserror::Error)]
@@ -30,7 +32,7 @@ pub enum Error {
         /// Which task, counting from 1.
         index: usize,
         /// What the solver said.
-        source: MathError,
+        source: SolveError,
     },
     /// The file given with `--input-file` cannot be read as text.
     #[error("cannot read {}: {source}", path.display())]
@@ -197,7 +199,7 @@ pub fn demo() -> String {
 }
 
 /// Solves a system by the inverse matrix and checks the solution by substituting it back.
-fn solve_system(matrix: Mat3, rhs: Vec3) -> Result<String, MathError> {
+fn solve_system(matrix: Mat3, rhs: Vec3) -> Result<String, SolveError> {
     let mut out = String::from("Linear system\n");
     for r in 0..3 {
         let row = matrix.row(r);
@@ -229,7 +231,7 @@ fn solve_system(matrix: Mat3, rhs: Vec3) -> Result<String, MathError> {
 
 /// Barycentric coordinates of T in ABC (formula 8), saying when the manual's row replacement was
 /// needed and whether T lies in the triangle's plane.
-fn solve_barycentric(a: Vec3, b: Vec3, c: Vec3, t: Vec3) -> Result<String, MathError> {
+fn solve_barycentric(a: Vec3, b: Vec3, c: Vec3, t: Vec3) -> Result<String, SolveError> {
     let mut out = format!(
         "Barycentric coordinates of T{} in the triangle A{}, B{}, C{}\n",
         vec3(t),
@@ -358,7 +360,7 @@ mod tests {
                 e,
                 Error::Math {
                     index: 1,
-                    source: MathError::SingularMatrix { .. }
+                    source: SolveError::SingularMatrix { .. }
                 }
             ),
             "{e:?}"
@@ -371,7 +373,7 @@ mod tests {
                 e,
                 Error::Math {
                     index: 2,
-                    source: MathError::DegenerateTriangle
+                    source: SolveError::DegenerateTriangle
                 }
             ),
             "{e:?}"

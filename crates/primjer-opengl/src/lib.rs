@@ -32,6 +32,11 @@ pub fn grid_layout(width: u32, height: u32) -> [Viewport; PANELS] {
 /// stretched) in the rows x columns that make them largest for this window, centred, filled row by
 /// row from the top-left.
 pub fn square_tiling(n: usize, width: u32, height: u32) -> Vec<Viewport> {
+    // BEGIN SOLUTION
+    // task: tile the window with n viewports of one aspect ratio, as figure 5.1 shows (lab 5, 5.2 Priprema)
+    // starter: missing!();
+    // starter: let _ = n;
+    // starter: grid_layout(width, height).to_vec()
     let n = n.max(1) as u32;
     let (cols, side) = (1..=n)
         .map(|cols| {
@@ -55,6 +60,7 @@ pub fn square_tiling(n: usize, width: u32, height: u32) -> Vec<Viewport> {
             }
         })
         .collect()
+    // END SOLUTION
 }
 
 /// The 16 model matrices of panels 4a and 4b: translate(j + 0.25, i + 0.25, 0) * scale(0.25) for

@@ -5,13 +5,24 @@
 //! Everything is drawn on the CPU into a [`Grafika`] and shown by a [`RasterView`]; the segments
 //! are kept in fragment coordinates and the raster is redrawn from them whenever they, a switch or
 //! the window size change.
+//!
+//! What the lab asks the student to write is in this crate, each part between solution markers
+//! that the course's starter replaces with a `TODO(student)`: the line algorithms in [`line`]
+//! (Bresenham with a float decision, and as extras the integer one, Wu's antialiased line and the
+//! colour by length), the sub-region and Cohen-Sutherland in [`clip`], and here the segments made
+//! by clicks, the right click's `odsijecanje` and the green border. The lab's tests
+//! (`cargo test -p vjezba1`) check each of them. Lab 2 draws its edges with [`draw_line`].
+
+pub mod clip;
+pub mod line;
+
+pub use clip::ClipRect;
+pub use line::{bresenham_float, bresenham_int, draw_line, draw_line_aa, length_color, wu_line};
 
 use irg_core::app::{on_off, toggle, Control, Ctx, Exercise, Input, Key, MouseButton};
 use irg_core::gl::RasterView;
 use irg_core::glam::IVec2;
-use irg_core::raster::{
-    bresenham_float, bresenham_int, length_color, ClipRect, Color, Grafika, DEFAULT_FRAGMENT_PX,
-};
+use irg_core::raster::{Color, Grafika, DEFAULT_FRAGMENT_PX};
 
 /// Colour of the segments: "modra", blue.
 pub const LINE_COLOR: Color = Color::BLUE;
@@ -89,14 +100,22 @@ impl Vjezba1 {
     /// when clipping) the green border, then every segment, then the pending start point.
     fn redraw(&mut self) {
         self.raster.draw_checkerboard();
-        let clip = self.clip_rect();
-        if let Some(r) = clip {
+        // BEGIN SOLUTION
+        // task: with `odsijecanje` on, first draw the border of the sub-region in green (lab 1, 1.2)
+        // starter: missing!();
+        if let Some(r) = self.clip_rect() {
             let c = r.corners();
             for i in 0..c.len() {
-                self.raster
-                    .draw_line(c[i], c[(i + 1) % c.len()], BORDER_COLOR, None);
+                draw_line(
+                    &mut self.raster,
+                    c[i],
+                    c[(i + 1) % c.len()],
+                    BORDER_COLOR,
+                    None,
+                );
             }
         }
+        // END SOLUTION
         for i in 0..self.segments.len() {
             self.draw_segment(self.segments[i]);
         }
@@ -152,8 +171,7 @@ impl Vjezba1 {
         let (p0, p1) = (plan.from, plan.to);
         match plan.algorithm {
             LineAlgorithm::Wu => {
-                self.raster
-                    .draw_line_aa(p0.as_vec2(), p1.as_vec2(), color, plan.discard)
+                draw_line_aa(raster, p0.as_vec2(), p1.as_vec2(), color, plan.discard)
             }
             LineAlgorithm::Integer => bresenham_int(p0, p1, plan.discard, &mut plot),
             LineAlgorithm::Float => bresenham_float(p0, p1, plan.discard, &mut plot),
@@ -162,6 +180,9 @@ impl Vjezba1 {
 
     fn click(&mut self, ctx: &mut Ctx, p: IVec2) {
         ctx.say(format!("click: fragment ({}, {})", p.x, p.y));
+        // BEGIN SOLUTION
+        // task: the first click starts a segment, the second ends it and adds it to `segments` (lab 1, 1.2)
+        // starter: missing!();
         match self.pending.take() {
             None => self.pending = Some(p),
             Some(start) => {
@@ -176,6 +197,7 @@ impl Vjezba1 {
                 ));
             }
         }
+        // END SOLUTION
     }
 
     fn key(&mut self, ctx: &mut Ctx, key: Key) -> bool {
@@ -257,9 +279,14 @@ impl Exercise for Vjezba1 {
                 true
             }
             (Some((MouseButton::Right, _)), _) => {
+                // BEGIN SOLUTION
+                // task: a right click inverts `odsijecanje` and redraws (lab 1, 1.2)
+                // starter: missing!();
+                // starter: false
                 self.odsijecanje = !self.odsijecanje;
                 ctx.say(format!("odsijecanje: {}", on_off(self.odsijecanje)));
                 true
+                // END SOLUTION
             }
             (_, Input::KeyPress(key)) => self.key(ctx, *key),
             _ => false,

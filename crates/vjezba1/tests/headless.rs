@@ -5,9 +5,11 @@ use std::collections::BTreeSet;
 
 use irg_core::gl::fragment_centre_in_window;
 use irg_core::glam::IVec2;
-use irg_core::raster::{ClipRect, Color, DEFAULT_FRAGMENT_PX};
+use irg_core::raster::{Color, DEFAULT_FRAGMENT_PX};
 use irg_core::testing::{self, assert_golden, TestRun, Tolerance};
-use vjezba1::{LineAlgorithm, LinePlan, Vjezba1, BORDER_COLOR, LINE_COLOR, PENDING_COLOR};
+use vjezba1::{
+    ClipRect, LineAlgorithm, LinePlan, Vjezba1, BORDER_COLOR, LINE_COLOR, PENDING_COLOR,
+};
 
 const SIZE: (u32, u32) = (970, 970);
 /// The raster of the default window: 97 x 97 fragments.

@@ -120,6 +120,9 @@ impl Vjezba10 {
     /// Pass 1: the scene from each light, depth only, into its map.
     fn depth_pass(&self, ctx: &Ctx) {
         let gl = ctx.gl();
+        // BEGIN SOLUTION
+        // task: against acne in pass 1: with fixes.cull_front only back faces are drawn (glCullFace(GL_FRONT)), with fixes.slope_bias glPolygonOffset adds a slope-scaled offset (10.2, extra task: the artefacts, 1.0 point)
+        // starter: missing!();
         // SAFETY: plain state changes; undone below.
         unsafe {
             if self.fixes.cull_front {
@@ -132,9 +135,14 @@ impl Vjezba10 {
                 gl.polygon_offset(2.0, 4.0);
             }
         }
+        // END SOLUTION
         self.depth_shader.bind();
         for (spot, map) in self.active_spots().iter().zip(&self.maps) {
             map.begin(gl);
+            // BEGIN SOLUTION
+            // task: pass 1 into the light's map (bound by begin): the light's view and projection matrices vIzvor, pIzvor, then every body with its model matrix (10.2, "Prvo iscrtavanje", formula 10.1)
+            // starter: missing!();
+            // starter: let _ = spot;
             self.depth_shader
                 .set_mat4("u_light_view", &spot.view.view_matrix());
             self.depth_shader
@@ -144,6 +152,7 @@ impl Vjezba10 {
                     .set_mat4("u_model", &body.transform.model_matrix());
                 self.scene.meshes[body.mesh].draw();
             }
+            // END SOLUTION
         }
         // SAFETY: restores the defaults pass 2 expects.
         unsafe {
@@ -171,15 +180,20 @@ impl Vjezba10 {
         for (i, (spot, map)) in spots.iter().zip(&self.maps).enumerate() {
             let [light_view, light_projection, position, direction, cos_cutoff, diffuse, specular, sampler] =
                 SPOT_UNIFORMS[i];
+            // BEGIN SOLUTION
+            // task: pass 2 also gets each light's view and projection matrices (vIzvor, pIzvor of formula 10.1) and its shadow map on texture unit SHADOW_UNIT + i (glActiveTexture) for the sampler (10.2, "Drugo iscrtavanje")
+            // starter: missing!();
+            // starter: let _ = (light_view, light_projection, sampler, map);
             s.set_mat4(light_view, &spot.view.view_matrix());
             s.set_mat4(light_projection, &spot.view.projection_matrix());
+            s.set_i32(sampler, (SHADOW_UNIT + i as u32) as i32);
+            map.bind_depth(SHADOW_UNIT + i as u32);
+            // END SOLUTION
             s.set_vec3(position, spot.view.position);
             s.set_vec3(direction, spot.view.axis());
             s.set_f32(cos_cutoff, spot.view.cutoff.cos());
             s.set_vec3(diffuse, spot.diffuse);
             s.set_vec3(specular, spot.specular);
-            s.set_i32(sampler, (SHADOW_UNIT + i as u32) as i32);
-            map.bind_depth(SHADOW_UNIT + i as u32);
         }
         for body in &self.scene.bodies {
             let model = body.transform.model_matrix();

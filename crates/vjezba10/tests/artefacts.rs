@@ -124,8 +124,8 @@ impl Occluders {
         )
     }
 
-    /// Whether the open segment from `a` to `b` passes through a body (Möller-Trumbore per
-    /// triangle, after a slab test against the body's box).
+    /// Whether the open segment from `a` to `b` passes through a body (Möller–Trumbore per
+    /// triangle, `vjezba4::ray_triangle`, after a slab test against the body's box).
     fn block(&self, a: Vec3, b: Vec3) -> bool {
         let d = b - a;
         self.0.iter().any(|(lo, hi, tris)| {
@@ -141,30 +141,14 @@ impl Occluders {
         self.0
             .iter()
             .flat_map(|(_, _, tris)| tris.iter())
-            .filter_map(|&t| ray_distance(origin, dir, t))
+            .filter_map(|&t| vjezba4::ray_triangle(origin, dir, t).map(|(t, _)| t))
             .min_by(f32::total_cmp)
     }
 }
 
-/// Möller-Trumbore: how far along `d` from `origin` the ray meets the triangle (front or back).
-fn ray_distance(origin: Vec3, d: Vec3, [a, b, c]: [Vec3; 3]) -> Option<f32> {
-    let (e1, e2) = (b - a, c - a);
-    let p = d.cross(e2);
-    let det = e1.dot(p);
-    if det.abs() < 1e-12 {
-        return None;
-    }
-    let s = origin - a;
-    let u = s.dot(p) / det;
-    let q = s.cross(e1);
-    let v = d.dot(q) / det;
-    let t = e2.dot(q) / det;
-    (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some(t)
-}
-
 /// Whether the open segment from `origin` to `origin + d` passes through the triangle.
 fn hits(origin: Vec3, d: Vec3, triangle: [Vec3; 3]) -> bool {
-    ray_distance(origin, d, triangle).is_some_and(|t| t > 1e-4 && t < 1.0 - 1e-4)
+    vjezba4::ray_triangle(origin, d, triangle).is_some_and(|(t, _)| t > 1e-4 && t < 1.0 - 1e-4)
 }
 
 /// Floor pixels inside the light's cone with a readable lit fraction: (x, y, world point, lit).

@@ -2,18 +2,30 @@
 //! edges are drawn with lab 1's Bresenham, a right click fills it with the convex scanline fill
 //! (book 4.2.4) and every further right click tests a point with the edge equations (book 4.2.3).
 //!
-//! The algorithms live in `irg_core::raster`; this crate is the interaction around them and the
-//! lab's extra tasks. The polygon is kept in fragment coordinates and the raster is redrawn from
-//! it whenever it, a switch or the window size change.
+//! The polygon algorithms are in [`polygon`] (the fill, the point test, orientation, convexity and
+//! the extras' angle and distances), the lines come from lab 1's crate, and this file is the
+//! interaction around them. The polygon is kept in fragment coordinates and the raster is redrawn
+//! from it whenever it, a switch or the window size change.
+//!
+//! What the lab asks the student to write is between solution markers that the course's starter
+//! replaces with a `TODO(student)`: each algorithm of [`polygon`], and here the vertices added by
+//! left clicks with the concave warning, the edges drawn while defining, and the right click that
+//! fills and then tests points. The lab's tests (`cargo test -p vjezba2`) check each of them.
+
+pub mod polygon;
+
+pub use polygon::{
+    classify_point, cross, distance_to_nearest_edge, distance_to_nearest_vertex,
+    distance_to_segment, draw_polygon_outline, edge_equations, fill_convex, fill_polygon,
+    fill_polygon_with, interior_angle_deg, is_convex, orientation, signed_area2, validate,
+    would_stay_convex, EdgeEquation, Orientation, PointClass, PolygonError,
+};
 
 use irg_core::app::{on_off, toggle, Control, Ctx, Exercise, Input, Key, MouseButton};
 use irg_core::gl::RasterView;
 use irg_core::glam::IVec2;
-use irg_core::raster::{
-    classify_point, distance_to_nearest_edge, distance_to_nearest_vertex, fill_convex,
-    interior_angle_deg, is_convex, orientation, validate, would_stay_convex, Color, Grafika,
-    Orientation, PointClass, DEFAULT_FRAGMENT_PX,
-};
+use irg_core::raster::{Color, Grafika, DEFAULT_FRAGMENT_PX};
+use vjezba1::ClipRect;
 
 /// Colour of the edges while the polygon is being defined.
 pub const EDGE_COLOR: Color = Color::WHITE;
@@ -54,6 +66,8 @@ pub struct Vjezba2 {
     pub edge_distance_field: bool,
 }
 
+// BEGIN SOLUTION
+// task: add the clicked vertex; warn on the console and refuse it when it makes the polygon concave (lab 2, 2.2)
 /// Which edge a new vertex `p` would fold back onto, if it does: `p` on the line of the last
 /// edge but behind its end, or the closing edge from `p` to the first vertex running back along
 /// the first edge. Such a vertex is neither convex nor concave, only a zero-width spike, and once
@@ -75,6 +89,7 @@ fn folds_back(poly: &[IVec2], p: IVec2) -> Option<&'static str> {
         _ => None,
     }
 }
+// END SOLUTION
 
 impl Vjezba2 {
     /// The view that shows the raster (its upload counter is what tests look at).
@@ -89,6 +104,10 @@ impl Vjezba2 {
             );
             return;
         }
+        // BEGIN SOLUTION
+        // task: add the clicked vertex; warn on the console and refuse it when it makes the polygon concave (lab 2, 2.2)
+        // starter: missing!();
+        // starter: let _ = p;
         if self.vertices.contains(&p) {
             ctx.say(format!(
                 "({}, {}) is already a vertex; click another fragment",
@@ -119,17 +138,22 @@ impl Vjezba2 {
             }
         }
         ctx.say(message);
+        // END SOLUTION
         if self.print_angles {
             if let Some(angle) = interior_angle_deg(&self.vertices) {
                 ctx.say(format!(
                     "interior angle at vertex {}: {angle:.1} degrees",
-                    n - 1
+                    self.vertices.len() - 1
                 ));
             }
         }
     }
 
     fn right_click(&mut self, ctx: &mut Ctx, p: IVec2) {
+        // BEGIN SOLUTION
+        // task: the first right click fills the polygon (edges no longer shown), each further one tests and records the clicked point (lab 2, 2.2)
+        // starter: missing!();
+        // starter: let _ = (ctx, p);
         match self.phase {
             Phase::Defining => match validate(&self.vertices) {
                 Ok(o) => {
@@ -163,6 +187,7 @@ impl Vjezba2 {
                 Err(e) => ctx.say(format!("cannot test the point: {e}")),
             },
         }
+        // END SOLUTION
     }
 
     fn key(&mut self, ctx: &mut Ctx, key: Key) -> bool {
@@ -214,17 +239,26 @@ impl Vjezba2 {
         }
         match self.phase {
             Phase::Defining => {
+                // BEGIN SOLUTION
+                // task: while defining, draw every edge with lab 1's Bresenham (lab 2, 2.2)
+                // starter: missing!();
                 let n = vertices.len();
                 // The closing edge is drawn too once there is a polygon to close.
                 let edges = if n >= 3 { n } else { n.saturating_sub(1) };
                 for i in 0..edges {
-                    self.raster
-                        .draw_line(vertices[i], vertices[(i + 1) % n], EDGE_COLOR, None);
+                    vjezba1::draw_line(
+                        &mut self.raster,
+                        vertices[i],
+                        vertices[(i + 1) % n],
+                        EDGE_COLOR,
+                        None,
+                    );
                 }
                 if n == 1 {
                     self.raster
                         .set_pixel(vertices[0].x, vertices[0].y, EDGE_COLOR);
                 }
+                // END SOLUTION
             }
             Phase::Filled => {
                 let raster = &mut self.raster;
@@ -233,7 +267,8 @@ impl Vjezba2 {
                 // too: at full brightness inside, so the polygon still stands out of the field.
                 let edge_field = self.edge_distance_field;
                 // Validated when the phase changed; a failure here would only leave it unfilled.
-                let _ = fill_convex(vertices, Some(raster.bounds()), |y, l, d| {
+                let bounds = ClipRect::from_size(raster.width(), raster.height());
+                let _ = fill_convex(vertices, Some(bounds), |y, l, d| {
                     if shade {
                         raster.fill_span_with(y, l, d, |x, y| {
                             let p = IVec2::new(x, y).as_vec2();

@@ -5,9 +5,13 @@ use std::collections::BTreeSet;
 
 use irg_core::gl::fragment_centre_in_window;
 use irg_core::glam::IVec2;
-use irg_core::raster::{bresenham_int, classify_point, Color, PointClass, DEFAULT_FRAGMENT_PX};
+use irg_core::raster::{Color, DEFAULT_FRAGMENT_PX};
 use irg_core::testing::{self, assert_golden, TestRun, Tolerance};
-use vjezba2::{Phase, Vjezba2, EDGE_COLOR, FILL_COLOR, INSIDE_COLOR, OUTSIDE_COLOR};
+use vjezba1::bresenham_int;
+use vjezba2::{
+    classify_point, Orientation, Phase, PointClass, Vjezba2, EDGE_COLOR, FILL_COLOR, INSIDE_COLOR,
+    OUTSIDE_COLOR,
+};
 
 const SIZE: (u32, u32) = (970, 970);
 const N: i32 = 97;
@@ -111,10 +115,7 @@ fn clockwise_vertices_fill_the_same_fragments() {
     let Some(run) = testing::run::<Vjezba2>(Some(SIZE), &script) else {
         return;
     };
-    assert_eq!(
-        run.exercise().orientation(),
-        irg_core::raster::Orientation::Clockwise
-    );
+    assert_eq!(run.exercise().orientation(), Orientation::Clockwise);
     assert!(run
         .console()
         .last()

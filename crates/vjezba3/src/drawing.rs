@@ -17,10 +17,13 @@ impl Drawing {
     pub fn add(&mut self, position: Vec2, color: Vec3) {
         self.positions.push(position);
         self.colors.push(color);
+        // BEGIN SOLUTION
+        // task: the index list: from the third click on, each click closes a triangle with the two vertices before it, no vertex stored twice (lab 3, 3.2)
         let n = self.positions.len() as u32;
         if n >= 3 {
             self.indices.extend_from_slice(&[n - 3, n - 2, n - 1]);
         }
+        // END SOLUTION
     }
 
     /// Removes the last vertex and the triangle it closed; `false` when there was none.
@@ -73,7 +76,12 @@ impl Drawing {
     /// simply every vertex in click order (the strip flips every second triangle's winding, which
     /// does not matter without face culling).
     pub fn strip_indices(&self) -> impl Iterator<Item = u32> {
+        // BEGIN SOLUTION
+        // task: extra (0.3 points): the index list for glDrawElements with GL_TRIANGLE_STRIP (lab 3, extra tasks)
+        // starter: missing!();
+        // starter: 0..0
         0..self.positions.len() as u32
+        // END SOLUTION
     }
 
     /// The centroid of triangle `i` (where its interior colour is the mean of its vertices').

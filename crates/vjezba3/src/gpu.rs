@@ -8,7 +8,7 @@
 use std::rc::Rc;
 
 use anyhow::Context as _;
-use irg_core::gl::{as_bytes, GlError, GlObject};
+use irg_core::gl::{GlError, GlObject};
 use irg_core::glam::{Vec2, Vec3};
 use irg_core::glow::{self, HasContext};
 
@@ -59,11 +59,7 @@ pub struct DrawCall {
 }
 
 const VEC2_BYTES: usize = std::mem::size_of::<Vec2>();
-const VEC3_BYTES: usize = std::mem::size_of::<Vec3>();
 const INDEX_BYTES: usize = std::mem::size_of::<u32>();
-
-/// Two triangles covering the unit square, for the colour square (`glDrawArrays`).
-const UNIT_SQUARE: [f32; 12] = [0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0];
 
 /// GL objects of the exercise and counters of what was sent to them.
 pub struct Gpu {
@@ -90,6 +86,14 @@ impl Gpu {
                 .create_vertex_array()
                 .map_err(GlError::creating(GlObject::VertexArray))?;
             gl.bind_vertex_array(Some(vao));
+            // BEGIN SOLUTION
+            // task: the VAO of the clicked triangles: a VBO of positions (attribute 0, vec2) and one of colours (attribute 1, vec3), as in example 3 of primjer-opengl (lab 3, 3.2)
+            // starter: let positions = gl
+            // starter:     .create_buffer()
+            // starter:     .map_err(GlError::creating(GlObject::Buffer))?;
+            // starter: let colors = gl
+            // starter:     .create_buffer()
+            // starter:     .map_err(GlError::creating(GlObject::Buffer))?;
             let positions = gl
                 .create_buffer()
                 .map_err(GlError::creating(GlObject::Buffer))?;
@@ -101,7 +105,15 @@ impl Gpu {
                 .map_err(GlError::creating(GlObject::Buffer))?;
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(colors));
             gl.enable_vertex_attrib_array(1);
-            gl.vertex_attrib_pointer_f32(1, 3, glow::FLOAT, false, VEC3_BYTES as i32, 0);
+            gl.vertex_attrib_pointer_f32(
+                1,
+                3,
+                glow::FLOAT,
+                false,
+                std::mem::size_of::<Vec3>() as i32,
+                0,
+            );
+            // END SOLUTION
             // The element buffer binding is VAO state: bind it while the VAO is bound.
             let elements = gl
                 .create_buffer()
@@ -115,14 +127,20 @@ impl Gpu {
             let square_vbo = gl
                 .create_buffer()
                 .map_err(GlError::creating(GlObject::Buffer))?;
+            // BEGIN SOLUTION
+            // task: the colour square's vertices: two triangles of the unit square in a VBO, attribute 0 (lab 3, 3.2, as in example 1 of primjer-opengl)
+            /// Two triangles covering the unit square, for the colour square (`glDrawArrays`).
+            const UNIT_SQUARE: [f32; 12] =
+                [0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0];
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(square_vbo));
             gl.buffer_data_u8_slice(
                 glow::ARRAY_BUFFER,
-                as_bytes(&UNIT_SQUARE),
+                irg_core::gl::as_bytes(&UNIT_SQUARE),
                 glow::STATIC_DRAW,
             );
             gl.enable_vertex_attrib_array(0);
             gl.vertex_attrib_pointer_f32(0, 2, glow::FLOAT, false, 2 * 4, 0);
+            // END SOLUTION
             gl.bind_vertex_array(None);
             Ok::<_, anyhow::Error>(Gpu {
                 gl: Rc::clone(gl),
@@ -162,20 +180,27 @@ impl Gpu {
         (3 * self.vertices.saturating_sub(2) * INDEX_BYTES) as i32
     }
 
-    /// Byte offset of the rubber-band triangle in the element buffer.
-    fn rubber_offset(&self) -> i32 {
-        self.strip_offset() + (self.vertices * INDEX_BYTES) as i32
-    }
-
     /// Sends the whole drawing (`glBufferData`), leaving room for the pointer vertex, which it
     /// then writes with [`Gpu::update_pointer`].
     pub fn upload(&mut self, drawing: &Drawing, pointer: Vec2, pointer_color: Vec3) {
         let n = drawing.len();
         let mut elements: Vec<u32> = drawing.indices().to_vec();
+        // BEGIN SOLUTION
+        // task: extra (0.3 points): the strip's indices after the triangles' in the element buffer, for glDrawElements with GL_TRIANGLE_STRIP (lab 3, extra tasks)
+        // starter: let _ = &mut elements;
         elements.extend(drawing.strip_indices());
+        // END SOLUTION
+        // BEGIN SOLUTION
+        // task: extra (0.5 points): the rubber-band triangle's indices at the end of the element buffer: the last two clicks and the pointer's slot n (lab 3, extra tasks)
+        // starter: let _ = &mut elements;
         if n >= 2 {
             elements.extend_from_slice(&[n as u32 - 2, n as u32 - 1, n as u32]);
         }
+        // END SOLUTION
+        // BEGIN SOLUTION
+        // task: send the drawing to the GPU with glBufferData: positions and colours (with room for one more vertex, the pointer) and the element buffer (lab 3, 3.2 and 3.3)
+        // starter: missing!();
+        // starter: let _ = (n, elements, pointer, pointer_color);
         let gl = &self.gl;
         // SAFETY: buffers of this context; sizes match the slices written into them.
         unsafe {
@@ -186,17 +211,25 @@ impl Gpu {
                 ((n + 1) * VEC2_BYTES) as i32,
                 glow::DYNAMIC_DRAW,
             );
-            gl.buffer_sub_data_u8_slice(glow::ARRAY_BUFFER, 0, as_bytes(drawing.positions()));
+            gl.buffer_sub_data_u8_slice(
+                glow::ARRAY_BUFFER,
+                0,
+                irg_core::gl::as_bytes(drawing.positions()),
+            );
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(self.colors));
             gl.buffer_data_size(
                 glow::ARRAY_BUFFER,
-                ((n + 1) * VEC3_BYTES) as i32,
+                ((n + 1) * std::mem::size_of::<Vec3>()) as i32,
                 glow::DYNAMIC_DRAW,
             );
-            gl.buffer_sub_data_u8_slice(glow::ARRAY_BUFFER, 0, as_bytes(drawing.colors()));
+            gl.buffer_sub_data_u8_slice(
+                glow::ARRAY_BUFFER,
+                0,
+                irg_core::gl::as_bytes(drawing.colors()),
+            );
             gl.buffer_data_u8_slice(
                 glow::ELEMENT_ARRAY_BUFFER,
-                as_bytes(&elements),
+                irg_core::gl::as_bytes(&elements),
                 glow::DYNAMIC_DRAW,
             );
             gl.bind_vertex_array(None);
@@ -204,10 +237,15 @@ impl Gpu {
         self.vertices = n;
         self.uploads += 1;
         self.update_pointer(pointer, pointer_color);
+        // END SOLUTION
     }
 
     /// Rewrites only the pointer vertex (position and colour) with `glBufferSubData`.
     pub fn update_pointer(&mut self, pointer: Vec2, color: Vec3) {
+        // BEGIN SOLUTION
+        // task: extra (0.5 points): rewrite only the pointer's vertex, position and colour, with glBufferSubData (lab 3, extra tasks)
+        // starter: missing!();
+        // starter: let _ = (pointer, color);
         let gl = &self.gl;
         // SAFETY: the slot after the clicks exists since `upload` sized the buffers for it.
         unsafe {
@@ -215,44 +253,80 @@ impl Gpu {
             gl.buffer_sub_data_u8_slice(
                 glow::ARRAY_BUFFER,
                 (self.vertices * VEC2_BYTES) as i32,
-                as_bytes(&[pointer]),
+                irg_core::gl::as_bytes(&[pointer]),
             );
             gl.bind_buffer(glow::ARRAY_BUFFER, Some(self.colors));
             gl.buffer_sub_data_u8_slice(
                 glow::ARRAY_BUFFER,
-                (self.vertices * VEC3_BYTES) as i32,
-                as_bytes(&[color]),
+                (self.vertices * std::mem::size_of::<Vec3>()) as i32,
+                irg_core::gl::as_bytes(&[color]),
             );
         }
         self.pointer_uploads += 1;
+        // END SOLUTION
+    }
+
+    /// The draw call of [`DrawMode::Triangles`] for `n` clicked vertices (`n >= 3`).
+    fn triangles_call(n: i32) -> DrawCall {
+        // BEGIN SOLUTION
+        // task: the draw call of the triangles: glDrawElements with GL_TRIANGLES over every index (lab 3, 3.2)
+        // starter: missing!();
+        // starter: let _ = n;
+        // starter: DrawCall {
+        // starter:     elements: true,
+        // starter:     primitive: glow::TRIANGLES,
+        // starter:     count: 0,
+        // starter:     offset: 0,
+        // starter: }
+        DrawCall {
+            elements: true,
+            primitive: glow::TRIANGLES,
+            count: 3 * (n - 2),
+            offset: 0,
+        }
+        // END SOLUTION
+    }
+
+    /// The draw call of the strip modes for `n` clicked vertices (`n >= 3`).
+    fn strip_call(&self, mode: DrawMode, n: i32) -> DrawCall {
+        // BEGIN SOLUTION
+        // task: extra (0.3 points): the strip draw calls: glDrawElements and glDrawArrays with GL_TRIANGLE_STRIP (lab 3, extra tasks)
+        // starter: missing!();
+        // starter: let _ = (mode, n);
+        // starter: DrawCall {
+        // starter:     elements: true,
+        // starter:     primitive: glow::TRIANGLE_STRIP,
+        // starter:     count: 0,
+        // starter:     offset: 0,
+        // starter: }
+        if mode == DrawMode::ElementStrip {
+            DrawCall {
+                elements: true,
+                primitive: glow::TRIANGLE_STRIP,
+                count: n,
+                offset: self.strip_offset(),
+            }
+        } else {
+            DrawCall {
+                elements: false,
+                primitive: glow::TRIANGLE_STRIP,
+                count: n,
+                offset: 0,
+            }
+        }
+        // END SOLUTION
     }
 
     /// Draws the triangles in `mode` with the bound program.
     pub fn draw_triangles(&mut self, mode: DrawMode) {
         let n = self.vertices as i32;
+        self.last_draw = None;
         if n < 3 {
-            self.last_draw = None;
             return;
         }
         let call = match mode {
-            DrawMode::Triangles => DrawCall {
-                elements: true,
-                primitive: glow::TRIANGLES,
-                count: 3 * (n - 2),
-                offset: 0,
-            },
-            DrawMode::ElementStrip => DrawCall {
-                elements: true,
-                primitive: glow::TRIANGLE_STRIP,
-                count: n,
-                offset: self.strip_offset(),
-            },
-            DrawMode::ArrayStrip => DrawCall {
-                elements: false,
-                primitive: glow::TRIANGLE_STRIP,
-                count: n,
-                offset: 0,
-            },
+            DrawMode::Triangles => Self::triangles_call(n),
+            DrawMode::ElementStrip | DrawMode::ArrayStrip => self.strip_call(mode, n),
         };
         let gl = &self.gl;
         // SAFETY: counts and offsets stay inside the buffers written by `upload`.
@@ -269,19 +343,28 @@ impl Gpu {
 
     /// Draws the rubber-band triangle (last two clicks and the pointer) with the bound program.
     pub fn draw_rubber_band(&self) {
+        // BEGIN SOLUTION
+        // task: extra (0.5 points): draw the rubber-band triangle from the last three elements (lab 3, extra tasks)
+        // starter: missing!();
         if self.vertices < 2 {
             return;
         }
+        // The rubber-band triangle comes after the strip indices.
+        let offset = self.strip_offset() + (self.vertices * INDEX_BYTES) as i32;
         // SAFETY: the last three elements exist once there are two clicks.
         unsafe {
             self.gl.bind_vertex_array(Some(self.vao));
             self.gl
-                .draw_elements(glow::TRIANGLES, 3, glow::UNSIGNED_INT, self.rubber_offset());
+                .draw_elements(glow::TRIANGLES, 3, glow::UNSIGNED_INT, offset);
         }
+        // END SOLUTION
     }
 
     /// Draws the clicks as a `GL_LINE_STRIP` (`glDrawArrays`) with the bound program.
     pub fn draw_line_strip(&self) {
+        // BEGIN SOLUTION
+        // task: extra (0.3 points): the lines through the clicks in order, glDrawArrays with GL_LINE_STRIP (lab 3, extra tasks)
+        // starter: missing!();
         if self.vertices < 2 {
             return;
         }
@@ -291,16 +374,21 @@ impl Gpu {
             self.gl
                 .draw_arrays(glow::LINE_STRIP, 0, self.vertices as i32);
         }
+        // END SOLUTION
     }
 
     /// Draws the unit square (`glDrawArrays` + `GL_TRIANGLES`) with the bound program.
     pub fn draw_square(&self) {
+        // BEGIN SOLUTION
+        // task: draw the colour square: glDrawArrays with GL_TRIANGLES, six vertices (lab 3, 3.2)
+        // starter: missing!();
         // SAFETY: six vertices were written in `new`.
         unsafe {
             self.gl.bind_vertex_array(Some(self.square_vao));
             self.gl.draw_arrays(glow::TRIANGLES, 0, 6);
             self.gl.bind_vertex_array(None);
         }
+        // END SOLUTION
     }
 
     /// Reads the element buffer back from the GPU (for tests: what is really there).

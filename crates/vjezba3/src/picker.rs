@@ -43,6 +43,14 @@ impl Default for ColorPicker {
 }
 
 impl ColorPicker {
+    // BEGIN SOLUTION
+    // task: change the current colour from the keyboard: r, g, b select a component, + and - change it (or a palette) (lab 3, 3.2)
+    // starter: /// Applies a key; `true` when it was one of the picker's keys.
+    // starter: pub fn key(&mut self, key: Key) -> bool {
+    // starter:     missing!();
+    // starter:     let _ = key;
+    // starter:     false
+    // starter: }
     /// Applies a key; `true` when it was one of the picker's keys (r, g, b, +, -, digits).
     pub fn key(&mut self, key: Key) -> bool {
         match key {
@@ -66,6 +74,7 @@ impl ColorPicker {
         // Rounded to the step so that ten presses land exactly on 0 or 1.
         *c = (((*c + delta) / STEP).round() * STEP).clamp(0.0, 1.0);
     }
+    // END SOLUTION
 
     /// Name of the selected component, for the console.
     pub fn component_name(&self) -> &'static str {

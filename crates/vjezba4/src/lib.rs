@@ -2,23 +2,31 @@
 //! [-1, 1]^3 as chapter 4.3 prescribes, draw its wireframe, and test how points relate to it: the
 //! chapter's plane test for convex bodies next to ray casting, which also works for concave ones.
 //!
+//! The plane equation is in [`Plane`] (formulas 4.1 to 4.4), the point tests in
+//! [`classify_point_convex`] and [`point_in_mesh_ray_cast`]; [`ray_triangle`] is the plain
+//! ray/triangle intersection the tests of later labs share. The normalisation itself is the
+//! template's (`Mesh::normalize`).
+//!
 //! The camera is fixed and orthographic, looking down -z at the "basic OpenGL volume" of figure
 //! 4.3 with a 10 % margin, so a normalised body always fits the window and its longest axis (when
 //! it is x or y) spans exactly the square the cube projects to ([`projected_square`]).
+
+mod body;
+mod plane;
 
 use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
 use irg_core::app::{Control, Ctx, Exercise, Input, Key};
 use irg_core::assets::same_file;
-use irg_core::geometry::{
-    classify_point_convex, face_normal, planes_of, point_in_mesh_ray_cast, Aabb, BodyPoint,
-    GeometryError,
-};
+use irg_core::geometry::{face_normal, Aabb, GeometryError};
 use irg_core::gl::Shader;
 use irg_core::glam::{Mat4, Vec3};
 use irg_core::glow::{self, HasContext};
 use irg_core::scene::{Lines, Mesh};
+
+pub use body::{classify_point_convex, planes_of, point_in_mesh_ray_cast, ray_triangle, BodyPoint};
+pub use plane::Plane;
 
 /// The model shown when none is given on the command line (under `resources/`).
 pub const DEFAULT_MODEL: &str = "glava/glava.obj";
@@ -436,8 +444,12 @@ impl Exercise for Vjezba4 {
                 self.lines_shader.set_mat4("u_projection", &projection);
                 self.volume.draw(glow::LINES);
             }
+            // BEGIN SOLUTION
+            // task: draw the body as a wireframe: rasterise only the triangles' edges, still drawing GL_TRIANGLES (lab 4, 4.3 and its hint)
+            // starter: missing!();
             // The lab's hint: rasterise the triangles' edges only, still drawing GL_TRIANGLES.
             gl.polygon_mode(glow::FRONT_AND_BACK, glow::LINE);
+            // END SOLUTION
             self.wire.bind();
             self.wire.set_mat4("u_model", &Mat4::IDENTITY);
             self.wire.set_mat4("u_view", &view);

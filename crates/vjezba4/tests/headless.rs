@@ -6,10 +6,9 @@ use std::path::{Path, PathBuf};
 
 use irg_core::app::{HeadlessRun, StartError};
 use irg_core::assets::Assets;
-use irg_core::geometry::BodyPoint;
 use irg_core::glam::Vec3;
 use irg_core::testing::{self, assert_golden, near, rgb8, Tolerance};
-use vjezba4::{projected_square, View, Vjezba4, CLEAR, VOLUME_COLOR};
+use vjezba4::{projected_square, BodyPoint, View, Vjezba4, CLEAR, VOLUME_COLOR};
 
 const SIZE: (u32, u32) = (900, 600);
 

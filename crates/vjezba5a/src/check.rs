@@ -195,27 +195,46 @@ pub fn in_local_frame(frame: &Transform, motion: Vec3) -> Vec3 {
     )
 }
 
-/// The manual's check of lab 5.2.2, second step: where frustum(-0.5, 0.5, -0.5, 0.5, 1, 100) ·
-/// lookAt((3,4,1), 0, y) puts the normalised cube's eight corners, x and y in NDC (its table).
-pub const MANUAL_CORNERS_NDC: [(f32, f32); 8] = [
-    (0.190, 0.112),
-    (-0.403, -0.040),
-    (0.461, -0.407),
-    (-0.248, -0.632),
-    (0.645, 0.063),
-    (-0.358, -0.211),
-    (0.248, 0.632),
-    (-0.537, 0.474),
+/// The manual's first table of lab 5.2.2: where lookAt((3,4,1), 0, y) takes each corner of the
+/// normalised cube (view space, printed to 3 decimals).
+pub const MANUAL_VIEW_TABLE: [([f32; 3], [f32; 3]); 8] = [
+    ([-1.0, -1.0, -1.0], [0.632, 0.372, -6.668]),
+    ([-1.0, -1.0, 1.0], [-1.265, -0.124, -6.276]),
+    ([1.0, -1.0, -1.0], [1.265, -1.116, -5.491]),
+    ([1.0, -1.0, 1.0], [-0.632, -1.612, -5.099]),
+    ([1.0, 1.0, -1.0], [1.265, 0.124, -3.922]),
+    ([1.0, 1.0, 1.0], [-0.632, -0.372, -3.530]),
+    ([-1.0, 1.0, -1.0], [0.632, 1.612, -5.099]),
+    ([-1.0, 1.0, 1.0], [-1.265, 1.116, -4.707]),
 ];
 
+/// The manual's second table of lab 5.2.2: where frustum(-0.5, 0.5, -0.5, 0.5, 1, 100) ·
+/// lookAt((3,4,1), 0, y) puts each corner of the normalised cube after the division by w (NDC,
+/// printed to 3 decimals). Its z column is what an infinitely far far plane gives (vjezba5b's
+/// `frustum` says why); x and y are exact.
+pub const MANUAL_PROJECTION_TABLE: [([f32; 3], [f32; 3]); 8] = [
+    ([-1.0, -1.0, -1.0], [0.190, 0.112, 0.700]),
+    ([-1.0, -1.0, 1.0], [-0.403, -0.040, 0.681]),
+    ([1.0, -1.0, -1.0], [0.461, -0.407, 0.636]),
+    ([1.0, -1.0, 1.0], [-0.248, -0.632, 0.608]),
+    ([1.0, 1.0, -1.0], [0.645, 0.063, 0.490]),
+    ([1.0, 1.0, 1.0], [-0.358, -0.211, 0.433]),
+    ([-1.0, 1.0, -1.0], [0.248, 0.632, 0.608]),
+    ([-1.0, 1.0, 1.0], [-0.537, 0.474, 0.575]),
+];
+
+/// The tables are printed to 3 decimals: half a unit in the last place, plus f32 rounding.
+pub const TABLE_TOLERANCE: f32 = 0.0006;
+
 /// Checks a picture of figure 5.2c drawn into the centred square of a 900x600 window (lab 5's
-/// key R): a wire within a pixel of each of the manual's corners, mapped through that square by
-/// hand (x from 150 over 600 pixels, y from the top over 600), and nothing drawn outside it.
+/// key R): a wire within a pixel of each corner of the manual's second table (its x and y),
+/// mapped through that square by hand (x from 150 over 600 pixels, y from the top over 600), and
+/// nothing drawn outside it.
 pub fn check_manual_square(image: &Picture, background: [u8; 4]) -> Result<(), String> {
     if (image.width(), image.height()) != (900, 600) {
         return Err(format!("{}x{}, not 900x600", image.width(), image.height()));
     }
-    for (x, y) in MANUAL_CORNERS_NDC {
+    for (_, [x, y, _]) in MANUAL_PROJECTION_TABLE {
         let p = Vec2::new(150.0 + (x + 1.0) * 300.0, (1.0 - y) * 300.0);
         if !wire_near(image, p, 1, background) {
             return Err(format!(

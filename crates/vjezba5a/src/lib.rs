@@ -1,7 +1,7 @@
 //! Lab 5a (chapter 5.2.1): a model loaded and normalised, two instances with their own model
 //! matrices drawn as wireframes, and a camera steered with the mouse and the keyboard (5.2.3).
-//! glam builds every matrix; lab 5b ([`Lab5`] with another [`Variant`]) is the same program with the
-//! course's own functions.
+//! glam builds every matrix; lab 5b (crate vjezba5b: [`Lab5`] with another [`Variant`]) is the same
+//! program with its own functions, handed in as [`MatrixSource::Own`].
 //!
 //! [`scene`] holds what vjezba5b and vjezba6 reuse; [`check`] the CPU projection the tests of all
 //! three compare the pictures with.
@@ -12,11 +12,11 @@ pub mod scene;
 use std::marker::PhantomData;
 
 use irg_core::app::{Control, Ctx, Exercise, Input, Key};
-use irg_core::glam::{EulerRot, Mat4, Quat, Vec3};
+use irg_core::glam::{Mat4, Vec3};
 use irg_core::glow::{self, HasContext};
 use irg_core::scene::{FpsControls, Transform};
 
-pub use scene::{Instance, Lab5Scene, MatrixSource, Selection, SCENE_KEYS};
+pub use scene::{glam_look_at, Builders, Instance, Lab5Scene, MatrixSource, Selection, SCENE_KEYS};
 
 /// Background colour.
 pub const CLEAR: [f32; 3] = [0.08, 0.08, 0.1];
@@ -28,21 +28,26 @@ pub const COLOR_2: Vec3 = Vec3::new(0.35, 0.8, 1.0);
 pub const DEFAULT_MODEL: &str = "kocka.obj";
 
 /// The projection of figure 5.2b: `P = diag(1, 1, 0, 1)` drops z after the view matrix, which is
-/// what the wire shader does itself with `u_drop_z`; the axes' shader gets this matrix instead.
+/// what lab 5b's wire shader does itself with `u_drop_z`; the axes' shader gets this matrix instead.
 pub const DROP_Z: Mat4 = Mat4::from_diagonal(irg_core::glam::Vec4::new(1.0, 1.0, 0.0, 1.0));
 
 /// The placements of lab 5's two instances: object 1 unmoved (so the default camera gives
 /// figure 5.2c exactly), object 2 moved to its left, turned about two axes and halved (figure 5.2d).
 pub fn lab5_placements() -> [(Transform, Vec3); 2] {
+    // BEGIN SOLUTION
+    // task: lab 5a (5.2.1, step 3): move, turn and scale the second instance of the model (figure 5.2d)
+    // starter: missing!();
+    // starter: [(Transform::default(), COLOR_1), (Transform::default(), COLOR_2)]
     let mut moved = Transform::at(Vec3::new(-1.0, -1.5, 2.8));
-    moved.set_orientation(Quat::from_euler(
-        EulerRot::YXZ,
+    moved.set_orientation(irg_core::glam::Quat::from_euler(
+        irg_core::glam::EulerRot::YXZ,
         35f32.to_radians(),
         20f32.to_radians(),
         0.0,
     ));
     moved.set_scale(Vec3::splat(0.5));
     [(Transform::default(), COLOR_1), (moved, COLOR_2)]
+    // END SOLUTION
 }
 
 /// What tells lab 5a and lab 5b apart.
@@ -53,7 +58,10 @@ pub trait Variant: 'static {
     const CONTROLS: &'static [Control];
     /// Who builds the matrices.
     const MATRICES: MatrixSource;
-    /// Whether key Z switches to figure 5.2b (view matrix only, z dropped in the vertex shader).
+    /// The wire program's vertex shader (with `u_model`, `u_view`, `u_projection`).
+    const WIRE_VERTEX_SHADER: &'static str;
+    /// Whether key Z switches to figure 5.2b (view matrix only, z dropped in the vertex shader by
+    /// `u_drop_z`).
     const DROP_Z_KEY: bool;
 }
 
@@ -67,6 +75,7 @@ impl Variant for GlamMatrices {
     const TITLE: &'static str = "vjezba5a: matrices by glam";
     const CONTROLS: &'static [Control] = &CONTROLS_5A;
     const MATRICES: MatrixSource = MatrixSource::Glam;
+    const WIRE_VERTEX_SHADER: &'static str = "vjezba5a/wire.vert";
     const DROP_Z_KEY: bool = false;
 }
 
@@ -90,7 +99,8 @@ pub struct Lab5<V: Variant> {
 pub type Vjezba5a = Lab5<GlamMatrices>;
 
 impl<V: Variant> Lab5<V> {
-    /// The view and projection matrices the frame is drawn with.
+    /// The view and projection matrices the frame is drawn with: in figure 5.2b's mode the
+    /// projection that drops z ([`DROP_Z`]), which lab 5b's wire shader applies itself.
     pub fn view_projection(&self, size: (u32, u32)) -> (Mat4, Mat4) {
         let projection = if self.drop_z {
             DROP_Z
@@ -106,7 +116,7 @@ impl<V: Variant> Exercise for Lab5<V> {
     const CONTROLS: &'static [Control] = V::CONTROLS;
 
     fn new(ctx: &mut Ctx) -> anyhow::Result<Self> {
-        let wire = ctx.load_shader(&["vjezba5a/wire.vert", "vjezba5a/wire.frag"])?;
+        let wire = ctx.load_shader(&[V::WIRE_VERTEX_SHADER, "vjezba5a/wire.frag"])?;
         let instances = lab5_placements()
             .into_iter()
             .map(|(transform, color)| Instance {
@@ -149,8 +159,12 @@ impl<V: Variant> Exercise for Lab5<V> {
         self.scene.apply_viewport(gl, ctx.size());
         let (view, projection) = self.view_projection(ctx.size());
         let drop_z = self.drop_z;
-        self.scene
-            .draw_objects(&view, &projection, |s| s.set_bool("u_drop_z", drop_z));
+        // The wire shader gets the camera's projection even in figure 5.2b's mode: there it must
+        // leave it out and drop z itself (lab 5.2.2, first step). The axes' shader gets DROP_Z.
+        let camera_projection = self.scene.projection_matrix(ctx.size());
+        self.scene.draw_objects(&view, &camera_projection, |s| {
+            s.set_bool("u_drop_z", drop_z)
+        });
         // SAFETY: as above.
         unsafe { gl.polygon_mode(glow::FRONT_AND_BACK, glow::FILL) };
         self.scene.draw_axes(&view, &projection);

@@ -1,7 +1,7 @@
 //! The scene of lab 5, shared by vjezba5a, vjezba5b and vjezba6: a normalised model placed several
 //! times, a camera steered by the controls of chapter 5.2.3, the keys for the extras (axes,
-//! selecting what is steered, the robot head), and the three matrices built either by glam or by
-//! irg-core's own functions.
+//! selecting what is steered, the robot head), and the three matrices built either by glam (lab
+//! 5a) or by the builders lab 5b writes, which vjezba5b hands in ([`MatrixSource::Own`]).
 
 use std::path::Path;
 
@@ -10,7 +10,6 @@ use irg_core::app::{Control, Ctx, Input, Key};
 use irg_core::gl::Shader;
 use irg_core::glam::{Mat4, Vec3};
 use irg_core::glow::{self, HasContext};
-use irg_core::math;
 use irg_core::scene::{
     Camera, FpsControls, Lines, Material, Mesh, MeshId, Object, Renderer, Transform,
 };
@@ -18,13 +17,45 @@ use irg_core::scene::{
 /// The robot head, which a key swaps in for the loaded model.
 pub const HEAD: &str = "glava/glava.obj";
 
-/// Who builds the matrices: lab 5a lets glam do it, lab 5b uses the course's own functions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Who builds the matrices: lab 5a lets glam do it, lab 5b uses its own functions.
+#[derive(Debug, Clone, Copy)]
 pub enum MatrixSource {
-    /// `Mat4::look_at_rh`, `Mat4::perspective_rh_gl`, `Mat4::from_scale_rotation_translation`.
+    /// `Mat4::look_at_rh` ([`glam_look_at`]), `Mat4::perspective_rh_gl` / `Mat4::frustum_rh_gl`
+    /// ([`Lab5Scene::projection_matrix`]) and the renderer's `Transform::model_matrix` (lab 5.2.1).
     Glam,
-    /// `math::look_at`, `math::frustum`, `translate3d * rotate3d * scale3d` (lab 5.2.2).
-    Own,
+    /// Lab 5b's `look_at`, `frustum` and `translate3d * rotate3d * scale3d` (lab 5.2.2).
+    Own(Builders),
+}
+
+impl MatrixSource {
+    /// Whether lab 5b's own builders are used.
+    pub fn is_own(&self) -> bool {
+        matches!(self, MatrixSource::Own(_))
+    }
+}
+
+/// The matrix builders of lab 5b ("MyGLM", 5.2.2). vjezba5b writes them and hands them in as
+/// [`MatrixSource::Own`]; this crate only calls them, so lab 5a's program never needs lab 5b's code.
+#[derive(Debug, Clone, Copy)]
+pub struct Builders {
+    /// The view matrix `lookAtMatrix(eye, centre, view_up)` (book 6.4).
+    pub look_at: fn(Vec3, Vec3, Vec3) -> Mat4,
+    /// The projection `frustum(l, r, b, t, n, f)` (book 6.5.6) of `[l, r, b, t, n, f]`; `None`
+    /// where those bounds describe no view volume.
+    pub frustum: fn([f32; 6]) -> Option<Mat4>,
+    /// The model matrix `translate3D * rotate3D * scale3D` of a transform.
+    pub model: fn(&Transform) -> Mat4,
+}
+
+/// Lab 5a's view matrix: glam's lookAt from the eye, the centre looked at and the view-up vector.
+pub fn glam_look_at(eye: Vec3, centre: Vec3, up: Vec3) -> Mat4 {
+    // BEGIN SOLUTION
+    // task: lab 5a (5.2.1, step 4): the view matrix of the camera with glam's lookAt (Mat4::look_at_rh)
+    // starter: missing!();
+    // starter: let _ = (eye, centre, up);
+    // starter: Mat4::IDENTITY
+    Mat4::look_at_rh(eye, centre, up)
+    // END SOLUTION
 }
 
 /// `(l, r, b, t, n, f)` of the manual's `frustum(-0.5, 0.5, -0.5, 0.5, 1, 100)` (lab 5.2.2).
@@ -196,22 +227,31 @@ impl Lab5Scene {
 
     /// The transform the controls act on now.
     pub fn target_mut(&mut self) -> &mut Transform {
+        // BEGIN SOLUTION
+        // task: lab 5 extra (0.5 points): steer the selected object (keys 1, 2, ...) instead of the camera
+        // starter: missing!();
+        // starter: &mut self.camera.transform
         match self.selected {
             Selection::Object(i) if i < self.renderer.objects.len() => {
                 &mut self.renderer.objects[i].transform
             }
             _ => &mut self.camera.transform,
         }
+        // END SOLUTION
     }
 
     /// Handles steering and the keys of [`SCENE_KEYS`]; returns whether the event was used.
     pub fn input(&mut self, ctx: &mut Ctx, event: &Input) -> bool {
+        // BEGIN SOLUTION
+        // task: lab 5 (5.2.3): the mouse turns the steered transform (Tab or the middle button captures it), with FpsControls
+        // starter: missing!();
         let mut controls = self.controls;
         let used = ctx.steer(&mut controls, event, self.target_mut());
         self.controls = controls;
         if used {
             return true;
         }
+        // END SOLUTION
         let Input::KeyPress(key) = event else {
             return false;
         };
@@ -239,9 +279,14 @@ impl Lab5Scene {
 
     /// Moves the selected transform with the held keys.
     pub fn update(&mut self, ctx: &Ctx, dt: f32) {
+        // BEGIN SOLUTION
+        // task: lab 5 (5.2.3): the held keys w/s/a/d/e/q move the steered transform along its local axes, with FpsControls
+        // starter: missing!();
+        // starter: let _ = (ctx, dt);
         // The windowed runner keeps drawing frames while a movement key is held.
         let controls = self.controls;
         controls.update(ctx.keys(), dt, self.target_mut());
+        // END SOLUTION
     }
 
     /// Whether the manual's check of figure 5.2c is shown: switched on by R and the camera not
@@ -274,8 +319,8 @@ impl Lab5Scene {
             // The manual's call, literally (lab 5.2.2, first step).
             let (eye, centre, up) = (Vec3::new(3.0, 4.0, 1.0), Vec3::ZERO, Vec3::Y);
             return match self.matrices {
-                MatrixSource::Glam => Mat4::look_at_rh(eye, centre, up),
-                MatrixSource::Own => math::look_at(eye, centre, up),
+                MatrixSource::Glam => glam_look_at(eye, centre, up),
+                MatrixSource::Own(own) => (own.look_at)(eye, centre, up),
             };
         }
         let t = &self.camera.transform;
@@ -283,8 +328,8 @@ impl Lab5Scene {
         // eye, centre and view-up, so the two programs see the same picture.
         let (eye, centre, up) = (t.position, t.position + t.forward(), t.up());
         match self.matrices {
-            MatrixSource::Glam => Mat4::look_at_rh(eye, centre, up),
-            MatrixSource::Own => math::look_at(eye, centre, up),
+            MatrixSource::Glam => glam_look_at(eye, centre, up),
+            MatrixSource::Own(own) => (own.look_at)(eye, centre, up),
         }
     }
 
@@ -292,34 +337,50 @@ impl Lab5Scene {
     /// 5.2c), its width following the aspect ratio so a resize never stretches the picture.
     /// In the manual's check it is the manual's frustum itself, whatever the size.
     pub fn projection_matrix(&self, size: (u32, u32)) -> Mat4 {
+        match self.matrices {
+            MatrixSource::Glam => self.glam_projection(size),
+            MatrixSource::Own(own) => {
+                let bounds = if self.manual_check() {
+                    MANUAL_FRUSTUM
+                } else {
+                    self.camera.frustum_bounds(size.0, size.1)
+                };
+                // The bounds are valid for any size (the camera clamps it to >= 1), so `None`
+                // here means near/far were set wrongly; drawing nothing then beats a panic.
+                (own.frustum)(bounds).unwrap_or(Mat4::ZERO)
+            }
+        }
+    }
+
+    /// Lab 5a's projection by glam: the manual's frustum in its check, else the camera's.
+    fn glam_projection(&self, size: (u32, u32)) -> Mat4 {
+        // BEGIN SOLUTION
+        // task: lab 5a (5.2.1, step 5): the perspective projection with glam: the manual's frustum(-0.5, 0.5, -0.5, 0.5, 1, 100) (Mat4::frustum_rh_gl) in the check of key R, else the camera's (Camera::perspective_matrix)
+        // starter: missing!();
+        // starter: let _ = size;
+        // starter: Mat4::IDENTITY
         if self.manual_check() {
             let [l, r, b, t, n, f] = MANUAL_FRUSTUM;
-            return match self.matrices {
-                MatrixSource::Glam => Mat4::frustum_rh_gl(l, r, b, t, n, f),
-                MatrixSource::Own => math::frustum(l, r, b, t, n, f).unwrap_or(Mat4::ZERO),
-            };
+            return Mat4::frustum_rh_gl(l, r, b, t, n, f);
         }
-        match self.matrices {
-            MatrixSource::Glam => self.camera.perspective_matrix(size.0, size.1),
-            // The bounds are valid for any size (the camera clamps it to >= 1), so an error here
-            // means near/far were set wrongly; drawing nothing then is better than a panic.
-            MatrixSource::Own => self
-                .camera
-                .frustum_matrix(size.0, size.1)
-                .unwrap_or(Mat4::ZERO),
-        }
+        self.camera.perspective_matrix(size.0, size.1)
+        // END SOLUTION
     }
 
     /// The model matrix of object `i`, by the chosen builder: M = T * R * S.
     pub fn model_matrix(&self, i: usize) -> Mat4 {
-        own_or_glam_model(self.matrices, &self.renderer.objects[i].transform)
+        let t = &self.renderer.objects[i].transform;
+        match self.matrices {
+            MatrixSource::Glam => t.model_matrix(),
+            MatrixSource::Own(own) => (own.model)(t),
+        }
     }
 
     /// Draws the visible objects with `u_model`, `u_view`, `u_projection` as three uniforms.
     ///
     /// With glam the renderer does it (objects of one mesh and shader as one group, panel 4a of
-    /// primjerOpenGL). The renderer builds M with glam, so with our own matrices the same group
-    /// loop is written out here with `translate3d * rotate3d * scale3d` (lab 5.2.2).
+    /// primjerOpenGL). The renderer builds M with glam, so with lab 5b's own matrices the same
+    /// group loop is written out here with its `translate3d * rotate3d * scale3d` (lab 5.2.2).
     pub fn draw_objects(
         &mut self,
         view: &Mat4,
@@ -330,7 +391,7 @@ impl Lab5Scene {
             MatrixSource::Glam => {
                 self.renderer.draw(view, projection, per_shader);
             }
-            MatrixSource::Own => {
+            MatrixSource::Own(_) => {
                 let mut bound: Option<u32> = None;
                 for (i, object) in self
                     .renderer
@@ -364,10 +425,19 @@ impl Lab5Scene {
         s.bind();
         s.set_mat4("u_view", view);
         s.set_mat4("u_projection", projection);
+        // BEGIN SOLUTION
+        // task: lab 5 extra (0.3 points): draw the axes of the global coordinate system (key X), x red, y green, z blue
+        // starter: missing!();
+        // starter: let _ = &self.axes;
         if self.show_axes {
             s.set_mat4("u_model", &Mat4::IDENTITY);
             self.axes.draw(glow::LINES);
         }
+        // END SOLUTION
+        // BEGIN SOLUTION
+        // task: lab 5 extra (0.5 points): draw the local axes of every object (key L) with its model matrix
+        // starter: missing!();
+        // starter: let _ = &self.local_axes;
         if self.show_local_axes {
             for (i, _) in self
                 .renderer
@@ -380,17 +450,7 @@ impl Lab5Scene {
                 self.local_axes.draw(glow::LINES);
             }
         }
-    }
-}
-
-/// M = T * R * S of a transform, by glam or by the own functions of lab 5.2.2.
-pub fn own_or_glam_model(matrices: MatrixSource, t: &Transform) -> Mat4 {
-    match matrices {
-        MatrixSource::Glam => t.model_matrix(),
-        MatrixSource::Own => {
-            let (axis, angle) = t.orientation.to_axis_angle();
-            math::translate3d(t.position) * math::rotate3d(axis, angle) * math::scale3d(t.scale)
-        }
+        // END SOLUTION
     }
 }
 

@@ -1,39 +1,14 @@
-//! vjezba5b: its own matrices against the manual's tables of chapter 5.2.2, the same picture as
-//! vjezba5a, and figure 5.2b on key Z.
+//! vjezba5b: the program's own matrices against the manual's tables of chapter 5.2.2, the same
+//! picture as vjezba5a, and figure 5.2b on key Z. The builders alone are checked in `matrices.rs`.
 
 use irg_core::glam::{Mat4, Vec3};
 use irg_core::testing::{self, assert_golden, compare, rgb8, Tolerance};
-use vjezba5a::check::{check_manual_square, compare_wires, scene_segments, Picture};
+use vjezba5a::check::{
+    check_manual_square, compare_wires, scene_segments, Picture, MANUAL_PROJECTION_TABLE,
+    MANUAL_VIEW_TABLE, TABLE_TOLERANCE,
+};
 use vjezba5a::{MatrixSource, Vjezba5a, CLEAR, DROP_Z};
 use vjezba5b::Vjezba5b;
-
-/// Lab 5.2.2, first step: where the view matrix takes the normalised cube's corners.
-const VIEW_TABLE: [([f32; 3], [f32; 3]); 8] = [
-    ([-1.0, -1.0, -1.0], [0.632, 0.372, -6.668]),
-    ([-1.0, -1.0, 1.0], [-1.265, -0.124, -6.276]),
-    ([1.0, -1.0, -1.0], [1.265, -1.116, -5.491]),
-    ([1.0, -1.0, 1.0], [-0.632, -1.612, -5.099]),
-    ([1.0, 1.0, -1.0], [1.265, 0.124, -3.922]),
-    ([1.0, 1.0, 1.0], [-0.632, -0.372, -3.530]),
-    ([-1.0, 1.0, -1.0], [0.632, 1.612, -5.099]),
-    ([-1.0, 1.0, 1.0], [-1.265, 1.116, -4.707]),
-];
-
-/// Lab 5.2.2, second step: after `frustum(-0.5, 0.5, -0.5, 0.5, 1, 100)` and the division by w.
-/// The z column is what an infinitely far far plane gives (see the README).
-const PROJECTION_TABLE: [([f32; 3], [f32; 3]); 8] = [
-    ([-1.0, -1.0, -1.0], [0.190, 0.112, 0.700]),
-    ([-1.0, -1.0, 1.0], [-0.403, -0.040, 0.681]),
-    ([1.0, -1.0, -1.0], [0.461, -0.407, 0.636]),
-    ([1.0, -1.0, 1.0], [-0.248, -0.632, 0.608]),
-    ([1.0, 1.0, -1.0], [0.645, 0.063, 0.490]),
-    ([1.0, 1.0, 1.0], [-0.358, -0.211, 0.433]),
-    ([-1.0, 1.0, -1.0], [0.248, 0.632, 0.608]),
-    ([-1.0, 1.0, 1.0], [-0.537, 0.474, 0.575]),
-];
-
-/// Printed to 3 decimals: half a unit in the last place, plus f32 rounding.
-const TABLE_TOL: f32 = 0.0006;
 
 /// The matrices the program draws with (a square drawable gives the manual's ±0.5 in x too) map
 /// the corners of the loaded, normalised kocka.obj as both tables say: x and y of the second table
@@ -44,30 +19,30 @@ fn own_matrices_reproduce_the_manuals_tables() {
         return;
     };
     let scene = &run.exercise().scene;
-    assert_eq!(scene.matrices, MatrixSource::Own);
+    assert!(scene.matrices.is_own());
     let (view, projection) = run.exercise().view_projection((240, 240));
     assert_eq!(scene.model_matrix(0), Mat4::IDENTITY);
     let corners = scene.mesh().positions();
     assert_eq!(corners.len(), 8);
     let (n, f) = (scene.camera.near, scene.camera.far);
     for &corner in corners {
-        let (_, v) = VIEW_TABLE
+        let (_, v) = MANUAL_VIEW_TABLE
             .iter()
             .find(|(c, _)| (Vec3::from_array(*c) - corner).length() < 1e-5)
             .expect("a cube corner");
         let eye = view.transform_point3(corner);
         assert!(
-            (eye - Vec3::from_array(*v)).abs().max_element() <= TABLE_TOL,
+            (eye - Vec3::from_array(*v)).abs().max_element() <= TABLE_TOLERANCE,
             "view of {corner}: {eye} vs {v:?}"
         );
 
-        let (_, p) = PROJECTION_TABLE
+        let (_, p) = MANUAL_PROJECTION_TABLE
             .iter()
             .find(|(c, _)| Vec3::from_array(*c) == corner)
             .expect("a cube corner");
         let ndc = (projection * view).project_point3(corner);
         assert!(
-            (ndc.x - p[0]).abs() <= TABLE_TOL && (ndc.y - p[1]).abs() <= TABLE_TOL,
+            (ndc.x - p[0]).abs() <= TABLE_TOLERANCE && (ndc.y - p[1]).abs() <= TABLE_TOLERANCE,
             "{corner}: {ndc} vs {p:?}"
         );
         let standard = (f + n) / (f - n) + 2.0 * f * n / ((f - n) * eye.z);
@@ -77,7 +52,7 @@ fn own_matrices_reproduce_the_manuals_tables() {
             ndc.z
         );
         // The printed column is the limit f -> infinity, 1 + 2n / z_eye, about 0.017 lower.
-        assert!((1.0 + 2.0 * n / eye.z - p[2]).abs() <= TABLE_TOL);
+        assert!((1.0 + 2.0 * n / eye.z - p[2]).abs() <= TABLE_TOLERANCE);
         assert!(ndc.z - p[2] > 0.01);
     }
 }
@@ -180,7 +155,7 @@ fn key_z_twice_returns_to_figure_5_2c() {
     assert_eq!(run.gl_errors(), 0);
 }
 
-/// Key R with the own matrices (`math::look_at`, `math::frustum`), in the default 900x600 window:
+/// Key R with the own matrices (`vjezba5b::look_at`, `vjezba5b::frustum`), in the default 900x600 window:
 /// the matrices equal glam's `look_at_rh((3,4,1), 0, y)` and `frustum_rh_gl(-0.5, 0.5, -0.5, 0.5,
 /// 1, 100)`, the cube's eight corners land where the x and y of the manual's second table put them
 /// in the centred 600x600 square, nothing is drawn outside it, and the wires lie on the edges
@@ -193,7 +168,7 @@ fn key_r_draws_the_manuals_figure_5_2c_in_a_square() {
     let size = run.image.dimensions();
     assert_eq!(size, (900, 600));
     let scene = &run.exercise().scene;
-    assert_eq!(scene.matrices, MatrixSource::Own);
+    assert!(scene.matrices.is_own());
     assert!(scene.manual_check());
     assert_eq!(scene.viewport(size), [150, 0, 600, 600]);
     let view = Mat4::look_at_rh(Vec3::new(3.0, 4.0, 1.0), Vec3::ZERO, Vec3::Y);

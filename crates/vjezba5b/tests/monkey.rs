@@ -12,9 +12,7 @@ fn random_input_keeps_lab_5b_finite() {
             let (w, h) = run.ctx().size();
             finite("camera", &scene.camera)?;
             // Lab 5b uploads the manual's frustum; at 1x1 or after a zoom it must still exist.
-            let frustum = scene
-                .camera
-                .frustum_matrix(w, h)
+            let frustum = vjezba5b::camera_frustum(&scene.camera, w, h)
                 .map_err(|e| format!("frustum: {e}"))?;
             finite("frustum", &frustum)?;
             let transforms: Vec<_> = scene.renderer.objects.iter().map(|o| o.transform).collect();

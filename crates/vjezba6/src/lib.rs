@@ -3,6 +3,10 @@
 //! (algorithm 1, the eye position as a uniform), body 2 after projection (algorithm 3, the winding
 //! after dividing by w). For comparison a key lets OpenGL cull (`glCullFace(GL_BACK)`), another
 //! shows every edge. The camera, the object selection and the extras are lab 5's ([`Lab5Scene`]).
+//!
+//! [`culling`] holds the same three algorithms on the CPU, which the tests hold the GPU's faces to.
+
+pub mod culling;
 
 use irg_core::app::join_controls;
 use irg_core::app::{Control, Ctx, Exercise, Input, Key};
@@ -11,6 +15,8 @@ use irg_core::glam::{Quat, Vec3};
 use irg_core::glow::{self, HasContext};
 use irg_core::scene::{FpsControls, Transform};
 use vjezba5a::{Instance, Lab5Scene, MatrixSource, CLEAR, COLOR_1, COLOR_2, SCENE_KEYS};
+
+pub use culling::{front_faces, is_front_facing_clip, is_front_facing_scene, FrontFaces};
 
 /// How back faces are removed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -151,9 +157,13 @@ impl Exercise for Vjezba6 {
         let eye = self.scene.camera.transform.position;
         let cull = self.culling == Culling::Shaders;
         self.scene.draw_objects(&view, &projection, |s| {
+            // BEGIN SOLUTION
+            // task: lab 6 (6.3, hints): give the scene-space geometry shader the eye position as the uniform u_eye
+            // starter: missing!();
+            // starter: let _ = eye;
             s.set_vec3("u_eye", eye);
+            // END SOLUTION
             s.set_bool("u_cull", cull);
-            s.set_bool("u_drop_z", false);
         });
         // SAFETY: as above.
         unsafe {

@@ -1,8 +1,7 @@
 //! vjezba6: the GPU's front faces (body 1 culled in scene space, body 2 in projection space) are
-//! the ones irg-core's `geometry::front_faces` computes on the CPU, seen in the picture: the edges
+//! the ones `vjezba6::front_faces` computes on the CPU, seen in the picture: the edges
 //! of front faces are drawn, those only back faces have are not.
 
-use irg_core::geometry::front_faces;
 use irg_core::glam::{Mat4, Vec2, Vec3, Vec4};
 use irg_core::glow::{self, HasContext};
 use irg_core::scene::Camera;
@@ -12,7 +11,7 @@ use vjezba5a::check::{
     unique_edges, wire_near, Picture,
 };
 use vjezba5a::CLEAR;
-use vjezba6::{Culling, Vjezba6};
+use vjezba6::{front_faces, Culling, Vjezba6};
 
 const SIZE: (u32, u32) = (320, 240);
 
@@ -183,7 +182,7 @@ fn default_view_projection(size: (u32, u32)) -> Mat4 {
         * Mat4::look_at_rh(Vec3::new(3.0, 4.0, 1.0), Vec3::ZERO, Vec3::Y)
 }
 
-/// The projected edges of the front faces (by `geometry::front_faces`, scene and projection
+/// The projected edges of the front faces (by `front_faces`, scene and projection
 /// tests agreeing) of both bodies, seen by `vp` from `eye` through `viewport`.
 fn front_segments(
     run: &TestRun<Vjezba6>,
@@ -250,7 +249,7 @@ fn key_b_draws_every_edge_of_both_bodies() {
 }
 
 /// Key H: both bodies become the robot head (one mesh of thousands of faces), and the GPU's kept
-/// faces equal `geometry::front_faces` face by face, for each body (scene space for body 1,
+/// faces equal `front_faces` face by face, for each body (scene space for body 1,
 /// projection space for body 2) and three eyes; the picture's wires are the front faces' edges.
 #[test]
 fn key_h_culls_the_robot_heads_back_faces() {
@@ -405,7 +404,6 @@ fn gpu_kept_faces(run: &TestRun<Vjezba6>, body: usize) -> Vec<bool> {
     shader.set_mat4("u_projection", &scene.projection_matrix(SIZE));
     shader.set_vec3("u_eye", scene.camera.transform.position);
     shader.set_bool("u_cull", true);
-    shader.set_bool("u_drop_z", false);
     let gl = run.ctx().gl();
     let mesh = scene.renderer.mesh(scene.renderer.objects[body].mesh);
     let faces = mesh.indices().len() / 3;
@@ -441,7 +439,7 @@ fn body_in_world(run: &TestRun<Vjezba6>, body: usize) -> (Vec<Vec3>, Vec<u32>, V
     (world, scene.mesh().indices().to_vec(), centre)
 }
 
-/// Compared with `geometry::front_faces` for eyes all around each body and for eyes within 1e-3
+/// Compared with `front_faces` for eyes all around each body and for eyes within 1e-3
 /// of the plane of each of its faces (nearly edge-on), where an image of the outlines could not
 /// tell a kept face from a culled one.
 #[test]

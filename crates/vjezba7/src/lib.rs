@@ -6,13 +6,22 @@
 //!
 //! Extras, each on a key: look along the tangent, or SLERP between the orientations stored with the
 //! points; the curve built in a geometry shader; the interpolating curve through all points.
+//!
+//! The curves themselves are this crate's: [`bezier`] (Bernstein polynomials, the interpolating
+//! control polygon, the tangent) and [`curve`] (the [`Curve`] class the lab asks for "like `Mesh`",
+//! and the arc-length table of the flight).
+
+pub mod bezier;
+pub mod curve;
 
 use anyhow::Context as _;
 use irg_core::app::{join_controls, Control, Ctx, Exercise, Input, Key};
 use irg_core::gl::Shader;
 use irg_core::glam::{Mat4, Quat, Vec3};
 use irg_core::glow::{self, HasContext};
-use irg_core::scene::{Camera, Curve, CurveKind, FpsControls, Lines, Mesh, Transform};
+use irg_core::scene::{Camera, FpsControls, Lines, Mesh, Transform};
+
+pub use curve::{bezier_control, ArcLength, Curve, CurveError, CurveKind};
 
 /// Background: light, so that the black control polygon shows.
 pub const BACKGROUND: [f32; 3] = [0.93, 0.93, 0.9];
@@ -262,11 +271,18 @@ impl Vjezba7 {
         match self.look {
             LookMode::Origin => pose.look_at(Vec3::ZERO, Vec3::Y),
             LookMode::Tangent => {
+                // BEGIN SOLUTION
+                // task: the eye looks along the curve's tangent (bezier::bezier_tangent) during the flight, keeping the previous orientation where it vanishes (7.2, extra task 1, 0.5 points)
+                // starter: missing!();
                 if let Some(dir) = curve.tangent(t).and_then(Vec3::try_normalize) {
                     pose.look_at(pose.position + dir, Vec3::Y);
                 }
+                // END SOLUTION
             }
             LookMode::Slerp => {
+                // BEGIN SOLUTION
+                // task: SLERP between the camera orientations stored with the points: the stored one exactly at each point (7.2, extra task 2, 0.5 points)
+                // starter: missing!();
                 // The interpolating curve meets its k-th point at t = k / (n - 1), so the orientation
                 // stored there is reached exactly at that point.
                 let used = curve.used_points().len();
@@ -274,6 +290,7 @@ impl Vjezba7 {
                 let x = t * (used - 1) as f32;
                 let i = (x.floor() as usize).min(used - 2);
                 pose.orientation = stored[i].slerp(stored[i + 1], x - i as f32).normalize();
+                // END SOLUTION
             }
         }
         Some(pose)
@@ -408,6 +425,10 @@ impl Exercise for Vjezba7 {
             self.toggle_flight(ctx);
             return;
         }
+        // BEGIN SOLUTION
+        // task: Space: the eye moves in time along the interpolating curve at `speed` units per second, starting over at its end, placed by flight_pose (7.2, figure 7.1b)
+        // starter: missing!();
+        // starter: let _ = flown;
         // Distance, not t, advances with time: constant speed at any frame rate. At the end the
         // flight starts over.
         let flown = (flown + self.speed * dt) % length;
@@ -415,6 +436,7 @@ impl Exercise for Vjezba7 {
         if let Some(pose) = self.flight_pose(flown, self.camera.transform.orientation) {
             self.camera.transform = pose;
         }
+        // END SOLUTION
         ctx.set_animating(true);
     }
 
@@ -460,6 +482,10 @@ impl Exercise for Vjezba7 {
             self.interpolating.draw();
         }
         if self.geometry_shader {
+            // BEGIN SOLUTION
+            // task: the geometry shader builds the curves: its last four control points as one lines_adjacency primitive, the samples as a uniform (7.2, extra task 3, 1.0 point)
+            // starter: missing!();
+            // starter: let _ = (&self.gs_shader, &self.gs_points);
             set_matrices(&self.gs_shader);
             self.gs_shader.set_i32(
                 "u_samples",
@@ -475,6 +501,7 @@ impl Exercise for Vjezba7 {
                     self.gs_points.draw(glow::LINES_ADJACENCY);
                 }
             }
+            // END SOLUTION
         }
         // SAFETY: unbinds on this context.
         unsafe { gl.bind_vertex_array(None) };

@@ -2,12 +2,12 @@
 //! of figure 7.1a, the flight of figure 7.1b at constant speed, the extras and the bad inputs.
 
 use image::RgbaImage;
-use irg_core::geometry::bezier_tangent;
 use irg_core::glam::{Mat4, Quat, Vec2, Vec3};
-use irg_core::scene::{Camera, Curve, CurveKind};
+use irg_core::scene::Camera;
 use irg_core::testing::{self, assert_golden, near, rgb8, TestRun, Tolerance};
 use vjezba5a::check::{in_local_frame, segment_distance, to_image, MANUAL_KEY_AXES};
-use vjezba7::{LookMode, Vjezba7, APPROXIMATING, INTERPOLATING, POLYGON};
+use vjezba7::bezier::bezier_tangent;
+use vjezba7::{Curve, CurveKind, LookMode, Vjezba7, APPROXIMATING, INTERPOLATING, POLYGON};
 
 const SIZE: (u32, u32) = (900, 600);
 

@@ -7,10 +7,11 @@
 use std::path::PathBuf;
 
 use irg_core::glam::{Quat, Vec2, Vec3};
-use irg_core::scene::{Camera, Light, LightingOptions, Material, Transform};
+use irg_core::scene::{Camera, Light, Material, Transform};
 use irg_core::testing::{self, rgb8, TestRun};
 
 use crate::demo::{Evaluation, Method, ShadingDemo};
+use crate::lighting::LightingOptions;
 
 /// Size of the small test renders.
 pub const SIZE: (u32, u32) = (200, 200);
@@ -161,7 +162,7 @@ pub fn hit_at<M: Method>(
             Normals::Geometric => face,
             Normals::ModelMatrix => irg_core::glam::Mat3::from_mat4(model) * mesh.normals()[i],
         });
-        let Some((t, b)) = intersect(origin, dir, p) else {
+        let Some((t, b)) = vjezba4::ray_triangle(origin, dir, p) else {
             continue;
         };
         if pick == Pick::Nearest && best.is_some_and(|(bt, _)| bt <= t) {
@@ -235,8 +236,8 @@ pub fn expected_picked<M: Method>(
     }))
 }
 
-/// The chapter's model summed over `lights`, written out here (not irg-core's
-/// `LightingOptions::shade`) and not tone mapped: per light Ia·ka + Id·kd·max(0, n·l) +
+/// The chapter's model summed over `lights`, written out here (not [`LightingOptions::shade`])
+/// and not tone mapped: per light Ia·ka + Id·kd·max(0, n·l) +
 /// Is·ks·max(0, r·v)^n with r = 2(n·l)n - l, the specular term only where n·l > 0.
 pub fn raw_phong(lights: &[Light], material: &Material, p: Vec3, n: Vec3, eye: Vec3) -> Vec3 {
     let n = n.normalize();
@@ -258,22 +259,6 @@ pub fn raw_phong(lights: &[Light], material: &Material, p: Vec3, n: Vec3, eye: V
         }
     }
     sum
-}
-
-/// Möller–Trumbore: distance along the ray and barycentric coordinates of the hit, front or back.
-fn intersect(origin: Vec3, dir: Vec3, [a, b, c]: [Vec3; 3]) -> Option<(f32, Vec3)> {
-    let (e1, e2) = (b - a, c - a);
-    let p = dir.cross(e2);
-    let det = e1.dot(p);
-    if det.abs() < 1e-9 {
-        return None;
-    }
-    let s = origin - a;
-    let u = s.dot(p) / det;
-    let q = s.cross(e1);
-    let v = dir.dot(q) / det;
-    let t = e2.dot(q) / det;
-    (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some((t, Vec3::new(1.0 - u - v, u, v)))
 }
 
 /// Renders the quad scene with `setup` applied after [`quad_scene`], and compares a grid of
@@ -488,7 +473,7 @@ pub fn option_variants() -> Vec<(&'static str, LightingOptions, bool)> {
         (
             "three lights, scaled sums",
             LightingOptions {
-                tone_map: irg_core::scene::ToneMap::Scale,
+                tone_map: crate::lighting::ToneMap::Scale,
                 ..d
             },
             true,
@@ -496,7 +481,7 @@ pub fn option_variants() -> Vec<(&'static str, LightingOptions, bool)> {
         (
             "three lights, Reinhard",
             LightingOptions {
-                tone_map: irg_core::scene::ToneMap::Reinhard,
+                tone_map: crate::lighting::ToneMap::Reinhard,
                 ..d
             },
             true,
@@ -513,7 +498,7 @@ pub fn option_variants() -> Vec<(&'static str, LightingOptions, bool)> {
         (
             "ambient only",
             LightingOptions {
-                components: irg_core::scene::Components::Ambient,
+                components: crate::lighting::Components::Ambient,
                 ..d
             },
             false,
@@ -521,7 +506,7 @@ pub fn option_variants() -> Vec<(&'static str, LightingOptions, bool)> {
         (
             "diffuse only",
             LightingOptions {
-                components: irg_core::scene::Components::Diffuse,
+                components: crate::lighting::Components::Diffuse,
                 ..d
             },
             false,
@@ -529,7 +514,7 @@ pub fn option_variants() -> Vec<(&'static str, LightingOptions, bool)> {
         (
             "specular only",
             LightingOptions {
-                components: irg_core::scene::Components::Specular,
+                components: crate::lighting::Components::Specular,
                 ..d
             },
             false,
@@ -556,7 +541,7 @@ fn quad_pixels<M: Method>(demo: &ShadingDemo<M>, step: usize) -> Vec<(u32, u32)>
 /// and in a scene whose sums stay below 1 (checked with [`raw_phong`]) the renders of 1, 2 and 3
 /// add up to the render of 0, pixel by pixel. Returns the quad pixels compared.
 pub fn assert_components_add_up<M: Method>() -> usize {
-    use irg_core::scene::Components;
+    use crate::lighting::Components;
     let Some(mut run) = run_on::<ShadingDemo<M>>(quad_model(), "") else {
         return 0;
     };
@@ -625,7 +610,7 @@ pub fn assert_components_add_up<M: Method>() -> usize {
 /// kept), Reinhard shows sum / (1 + sum), each computed here from [`raw_phong`] and compared
 /// pixel by pixel; X cycles clamp, scale, Reinhard, clamp and changes nothing else.
 pub fn assert_tone_maps_of_an_overflowing_sum<M: Method>() {
-    use irg_core::scene::ToneMap;
+    use crate::lighting::ToneMap;
     let Some(mut run) = run_on::<ShadingDemo<M>>(quad_model(), "") else {
         return;
     };

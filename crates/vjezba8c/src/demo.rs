@@ -9,10 +9,9 @@ use irg_core::app::{join_controls, on_off, Control, Ctx, Exercise, Input, Key};
 use irg_core::gl::{Shader, ShaderSource};
 use irg_core::glam::{Mat4, Vec3};
 use irg_core::glow::{self, HasContext};
-use irg_core::scene::{
-    Camera, Components, FpsControls, Light, LightArrayUniforms, LightingOptions, Lines, Mesh,
-    Object, Renderer, Transform,
-};
+use irg_core::scene::{Camera, FpsControls, Light, Lines, Mesh, Object, Renderer, Transform};
+
+use crate::lighting::{Components, LightArrayUniforms, LightingOptions};
 
 /// Where a shading method evaluates the Phong model (what the tests expect of a pixel).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -378,11 +377,16 @@ impl<M: Method> Exercise for ShadingDemo<M> {
         // SAFETY: plain state changes and a clear on the current context.
         unsafe {
             gl.clear_color(CLEAR[0], CLEAR[1], CLEAR[2], 1.0);
+            // BEGIN SOLUTION
+            // task: the z-buffer: the depth test on while z_buffer is (key Z), so nearer triangles hide farther ones whatever their order in the file (chapter 8, z-spremnik)
+            // starter: missing!();
+            // starter: gl.disable(glow::DEPTH_TEST);
             if self.z_buffer {
                 gl.enable(glow::DEPTH_TEST);
             } else {
                 gl.disable(glow::DEPTH_TEST);
             }
+            // END SOLUTION
             if self.culling {
                 gl.enable(glow::CULL_FACE);
                 gl.cull_face(glow::BACK);

@@ -5,16 +5,22 @@
 //! This crate also holds what the three binaries of lab 8 share: [`ShadingDemo`] (scene, camera,
 //! lights, keys) is generic over a [`Method`]; vjezba8a and vjezba8b depend on this crate by path
 //! and only name their shaders; the Phong model itself is one file, [`LIGHTING`], that each links
-//! into the stage that lights. [`checks`] are the headless checks all three run.
+//! into the stage that lights. [`lighting`] is the same model on the CPU with the switches of the
+//! extras ([`LightingOptions`]), the reference of [`checks`], the headless checks all three run.
 
 pub mod checks;
 mod demo;
+pub mod lighting;
 
 use irg_core::gl::{ShaderSource, ShaderStage};
 
 pub use demo::{
     coloured_lights, default_camera, white_light, Evaluation, Method, ShadingDemo, CLEAR, CONTROLS,
     CUBE_MODEL, DEFAULT_MODEL, LIGHT_SPEED, ROUGHNESS_STEP,
+};
+pub use lighting::{
+    phong, phong_terms, reflect, Components, LightArrayUniforms, LightingOptions, PhongTerms,
+    ToneMap, TOON_BANDS, TOON_NORMAL_MIX,
 };
 
 /// The Phong model of lab 8 in GLSL, `shade(point, normal)` and `face_color(id)`, shared by the

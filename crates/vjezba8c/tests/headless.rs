@@ -1,10 +1,9 @@
 //! vjezba8c headless: the per-fragment Phong model equals the CPU reference, the keys do what
 //! CONTROLS says, the z-buffer lesson, golden images, and the frame-time benchmark (ignored).
 
-use irg_core::scene::{Components, ToneMap};
 use irg_core::testing::{self, assert_golden, Tolerance};
 use vjezba8c::checks::{self, option_variants};
-use vjezba8c::{PhongShading, Vjezba8c};
+use vjezba8c::{Components, PhongShading, ToneMap, Vjezba8c};
 
 #[test]
 fn glsl_equals_the_cpu_model_for_every_option() {

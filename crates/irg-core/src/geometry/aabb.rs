@@ -4,7 +4,6 @@
 use glam::{Mat4, Vec3};
 
 use super::GeometryError;
-use crate::math::{scale3d, translate3d};
 
 /// Axis-aligned bounding box: the minimum and maximum of every coordinate (lab 4.3's
 /// `x_min .. z_max`, and the `getBoundingBox` of its `Mesh` class).
@@ -52,7 +51,7 @@ impl Aabb {
 
 /// The normalisation of lab 4.3: translate by minus the centre, then scale by `2 / M`, where `M` is
 /// the largest extent, so the longest axis spans exactly `[-1, 1]` and the others lie inside it.
-/// The result is `scale3d(2/M) * translate3d(-centre)` (column vectors: the translation acts first).
+/// The result is `S(2/M) * T(-centre)` (column vectors: the translation acts first), built by glam.
 ///
 /// A flat model (zero extent along one or two axes) normalises fine, since only the largest
 /// extent matters.
@@ -64,7 +63,7 @@ pub fn normalization_matrix(bounds: &Aabb) -> Result<Mat4, GeometryError> {
     if m <= 0.0 {
         return Err(GeometryError::ZeroExtent);
     }
-    Ok(scale3d(Vec3::splat(2.0 / m)) * translate3d(-bounds.centre()))
+    Ok(Mat4::from_scale(Vec3::splat(2.0 / m)) * Mat4::from_translation(-bounds.centre()))
 }
 
 #[cfg(test)]

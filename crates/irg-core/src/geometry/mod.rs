@@ -1,28 +1,18 @@
-//! Pure-CPU geometry of labs 4, 6, 7 and 8: bounding boxes and normalisation to the 2x2x2 cube,
-//! face and vertex normals, the point-and-body tests, back-face tests and Bezier curves.
+//! Pure-CPU geometry of labs 4 and 8: bounding boxes and normalisation to the 2x2x2 cube,
+//! face and vertex normals. (Lab 4's point-and-body tests are in the vjezba4 crate, lab 6's
+//! back-face tests in vjezba6, lab 7's Bezier curves in vjezba7.)
 //!
 //! Meshes are passed as plain slices, `positions: &[Vec3]` and `indices: &[u32]` with three indices
 //! per triangle, counter-clockwise seen from outside (the convention of lab 4), so the functions
 //! work on whatever the importer or a test builds and know nothing about GL buffers.
 
 mod aabb;
-mod bezier;
-mod body;
-mod culling;
 mod normals;
 
 pub use aabb::{normalization_matrix, Aabb};
-pub use bezier::{
-    bezier_bernstein, bezier_de_casteljau, bezier_tangent, interpolating_control_n,
-    interpolating_cubic_control, sample_uniform,
-};
-pub use body::{classify_point_convex, planes_of, point_in_mesh_ray_cast, BodyPoint};
-pub use culling::{front_faces, is_front_facing_clip, is_front_facing_scene, FrontFaces};
 pub use normals::{face_normal, vertex_normals};
 
 use glam::Vec3;
-
-use crate::math::MathError;
 
 /// What can go wrong in the geometry of this module.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -57,23 +47,16 @@ pub enum GeometryError {
         "the bounding box has zero extent on every axis (all points coincide): cannot normalise"
     )]
     ZeroExtent,
-    /// An algorithm needs more points than it was given.
-    #[error("at least {needed} points are needed, {found} were given")]
-    TooFewPoints {
-        /// Minimum number of points.
-        needed: usize,
-        /// Number of points passed.
-        found: usize,
-    },
-    /// A linear system behind the computation failed.
-    #[error(transparent)]
-    Math(#[from] MathError),
 }
 
 /// The corners of every triangle, after checking once that the index list is whole triangles
-/// and every index exists, so the per-triangle loops of this module never index out of bounds.
+/// and every index exists, so per-triangle loops (here and in the labs) never index out of bounds.
 /// Each item is the triangle's vertex indices and its three positions.
-fn triangles<'a>(
+///
+/// # Errors
+/// [`GeometryError::IndexCount`] when the indices are not whole triangles,
+/// [`GeometryError::IndexOutOfRange`] for an index past the positions.
+pub fn triangles<'a>(
     positions: &'a [Vec3],
     indices: &'a [u32],
 ) -> Result<impl Iterator<Item = ([usize; 3], [Vec3; 3])> + 'a, GeometryError> {

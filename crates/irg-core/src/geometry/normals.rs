@@ -3,14 +3,20 @@
 use glam::Vec3;
 
 use super::{triangles, GeometryError};
-use crate::math::Plane;
 
 /// Unit normal of the triangle `a, b, c`: `(b - a) x (c - a)` normalised (formula 4.2), so it
 /// points to the side from which the triangle is seen counter-clockwise (outside, by lab 4's
 /// convention). A degenerate triangle (collinear or coincident vertices) has no direction and
 /// gives `Vec3::ZERO`.
 pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
-    Plane::from_points(a, b, c).map_or(Vec3::ZERO, |p| p.normal().normalize_or_zero())
+    let n = (b - a).cross(c - a);
+    // A NaN vertex would otherwise give a NaN normal, and a Vec3::ZERO is what callers expect
+    // for "no direction".
+    if n.is_finite() && a.is_finite() {
+        n.normalize_or_zero()
+    } else {
+        Vec3::ZERO
+    }
 }
 
 /// Vertex normals by formula 8.1: for every vertex, the normalised sum of the unit normals of the

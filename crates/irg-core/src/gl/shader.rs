@@ -258,13 +258,22 @@ impl Source {
     }
 
     fn text(&self) -> Result<String, ShaderError> {
-        match self {
+        let text = match self {
             Source::File(p) => std::fs::read_to_string(p).map_err(|source| ShaderError::Read {
                 file: p.clone(),
                 source,
-            }),
-            Source::Text { text, .. } => Ok(text.clone()),
+            })?,
+            Source::Text { text, .. } => text.clone(),
+        };
+        // The student starter's GLSL regions carry this line; a shader cannot print, so its loader
+        // says what is still to be written (see `crate::missing`).
+        for todo in text
+            .lines()
+            .filter_map(|l| l.trim().strip_prefix("// TODO(student):"))
+        {
+            crate::missing::report(&format!("{}: {}", self.label(), todo.trim()));
         }
+        Ok(text)
     }
 }
 

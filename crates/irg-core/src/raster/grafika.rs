@@ -1,6 +1,6 @@
 //! `Grafika`: the magnified CPU raster of labs 1 and 2.
 
-use super::{ClipRect, Color};
+use super::Color;
 
 /// Default edge of one fragment in physical window pixels: the template magnifies its raster ten
 /// times so that single fragments (and the staircase of a Bresenham line) are visible.
@@ -42,11 +42,6 @@ impl Grafika {
     /// Height in fragments.
     pub fn height(&self) -> u32 {
         self.height
-    }
-
-    /// The whole raster as an inclusive rectangle (empty when a side is 0).
-    pub fn bounds(&self) -> ClipRect {
-        ClipRect::from_size(self.width, self.height)
     }
 
     /// Changes the size. The content is not kept: every fragment becomes the clear colour, because

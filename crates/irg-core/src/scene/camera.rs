@@ -3,7 +3,6 @@ use glam::{Mat4, Vec3};
 
 use super::transform::Transform;
 use crate::input::{Control, HeldKeys, Input, Key, MouseButton};
-use crate::math::{self, MathError};
 
 /// A camera: a [`Transform`] (it can be moved like any object) plus the view volume of a
 /// perspective projection, given as in the manual by the half-extents of the near plane.
@@ -53,18 +52,13 @@ impl Camera {
         [-w, w, -h, h, self.near, self.far]
     }
 
-    /// The projection matrix built by glam: the same symmetric frustum expressed as a vertical
-    /// field of view 2·atan(t / n) and the aspect ratio (glam has no general `frustum`).
+    /// The projection matrix (the manual's `getPerspectiveMatrix`), built by glam: the symmetric
+    /// frustum of [`Camera::frustum_bounds`] expressed as a vertical field of view 2·atan(t / n) and
+    /// the aspect ratio. Lab 5b builds the same matrix from the bounds with its own `frustum`.
     pub fn perspective_matrix(&self, width: u32, height: u32) -> Mat4 {
         let aspect = width.max(1) as f32 / height.max(1) as f32;
         let fov_y = 2.0 * (self.half_height / self.near).atan();
         Mat4::perspective_rh_gl(fov_y, aspect, self.near, self.far)
-    }
-
-    /// The projection matrix from irg-core's own `frustum` (book 6.5.6), as lab 5b asks.
-    pub fn frustum_matrix(&self, width: u32, height: u32) -> Result<Mat4, MathError> {
-        let [l, r, b, t, n, f] = self.frustum_bounds(width, height);
-        math::frustum(l, r, b, t, n, f)
     }
 }
 
@@ -199,12 +193,14 @@ mod tests {
         );
     }
 
+    /// The field of view and aspect describe the bounds' frustum exactly (glam's `glFrustum`).
     #[test]
-    fn glam_and_own_frustum_agree_and_keep_the_aspect() {
+    fn perspective_is_the_frustum_of_the_bounds_and_keeps_the_aspect() {
         let c = Camera::default();
         for (w, h) in [(900, 600), (600, 900), (1, 1)] {
             let a = c.perspective_matrix(w, h);
-            let b = c.frustum_matrix(w, h).unwrap();
+            let [l, r, bottom, t, n, f] = c.frustum_bounds(w, h);
+            let b = Mat4::frustum_rh_gl(l, r, bottom, t, n, f);
             assert!(a.abs_diff_eq(b, 1e-5), "{w}x{h}: {a} vs {b}");
         }
         let [l, r, b, t, ..] = c.frustum_bounds(1800, 900);

@@ -1,10 +1,9 @@
 //! The 3D scene classes of figure 4.4 in Rust form: [`Transform`], [`Mesh`], [`Object`],
-//! [`Renderer`], [`Camera`] with [`FpsControls`], [`Light`], [`Material`], and [`Lines`] for axes,
-//! curves and control polygons.
+//! [`Renderer`], [`Camera`] with [`FpsControls`], [`Light`], [`Material`], [`ShadowMap`], and
+//! [`Lines`] for axes, curves and control polygons. (Lab 7's `Curve` and lab 8's CPU Phong model
+//! are in the vjezba7 and vjezba8c crates.)
 
 mod camera;
-mod curve;
-mod lighting;
 mod lines;
 mod material;
 mod mesh;
@@ -13,11 +12,6 @@ mod shadow_map;
 mod transform;
 
 pub use camera::{Camera, FpsControls, Steer};
-pub use curve::*;
-pub use lighting::{
-    phong, phong_terms, reflect, Components, LightArrayUniforms, LightingOptions, PhongTerms,
-    ToneMap, TOON_BANDS, TOON_NORMAL_MIX,
-};
 pub use lines::Lines;
 pub use material::{Light, LightUniforms, Material};
 pub use mesh::{interleave, merge_meshes, tangent_frames, Mesh, MeshError, FLOATS_PER_VERTEX};

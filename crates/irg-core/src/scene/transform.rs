@@ -92,13 +92,32 @@ impl Transform {
     }
 
     /// Turns it so that -z points at `target`, with `up` projected onto the image plane as +y
-    /// (book 6.4). Nothing changes when `target` is the position itself.
+    /// (book 6.4). Nothing changes when `target` is the position itself. When `up` is parallel to
+    /// the viewing direction (or zero) it names no image-plane direction, and the world axis least
+    /// parallel to the viewing direction is used instead, so looking straight down with up = +y
+    /// still gives a finite orientation.
     pub fn look_at(&mut self, target: Vec3, up: Vec3) {
-        let view = crate::math::look_at(self.position, target, up);
-        if (target - self.position).length_squared() > 0.0 {
-            // The view matrix's rotation is the inverse (transpose) of the orientation.
-            self.orientation = Quat::from_mat3(&Mat3::from_mat4(view).transpose()).normalize();
+        let dir = target - self.position;
+        let len2 = dir.length_squared();
+        if len2.is_nan() || len2 <= 0.0 {
+            return;
         }
+        let Some(forward) = dir.try_normalize() else {
+            // A direction too long for f32 names none either: look along -z, as the book's
+            // lookAt does when eye and centre coincide.
+            self.orientation = Quat::IDENTITY;
+            return;
+        };
+        // The test is relative to |up| so a short but valid up vector still counts; a NaN up
+        // fails the comparison and takes the fallback too.
+        let up = if forward.cross(up).length() > 1e-6 * up.length() {
+            up
+        } else {
+            crate::math::least_parallel_axis(forward)
+        };
+        let view = Mat4::look_at_rh(self.position, target, up);
+        // The view matrix's rotation is the inverse (transpose) of the orientation.
+        self.orientation = Quat::from_mat3(&Mat3::from_mat4(view).transpose()).normalize();
     }
 
     /// M = T * R * S: scale, then rotate, then move (column vectors, V' = M * V).
@@ -145,9 +164,20 @@ mod tests {
             target.x.abs() < 1e-5 && target.y.abs() < 1e-5 && target.z < 0.0,
             "{target}"
         );
-        // Same as the book's look_at.
-        let book = crate::math::look_at(t.position, Vec3::ZERO, Vec3::Y);
+        // Same as glam's (and the book's) lookAt.
+        let book = Mat4::look_at_rh(t.position, Vec3::ZERO, Vec3::Y);
         assert!(v.abs_diff_eq(book, 1e-5), "{v} vs {book}");
+    }
+
+    #[test]
+    fn looking_along_up_or_at_itself_stays_finite() {
+        let mut t = Transform::at(Vec3::new(0.0, 5.0, 0.0));
+        t.look_at(Vec3::ZERO, Vec3::Y);
+        assert!(t.orientation.is_finite());
+        assert!(close(t.forward(), Vec3::NEG_Y), "{}", t.forward());
+        let before = t.orientation;
+        t.look_at(t.position, Vec3::Y);
+        assert_eq!(t.orientation, before, "no direction: nothing changes");
     }
 
     #[test]

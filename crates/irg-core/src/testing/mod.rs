@@ -268,6 +268,24 @@ pub fn output_within(
     }
 }
 
+/// The manual's `kocka.obj` (chapter 4.1) from `resources/`, as lab 4's normalisation leaves it:
+/// centred at the origin and scaled to `[-1, 1]^3`, counter-clockwise seen from outside, with the
+/// file's eight vertices in the file's order. Tests of the labs that reason about the cube's faces
+/// (the point-and-body tests, back-face culling) share it.
+pub fn kocka() -> (Vec<glam::Vec3>, Vec<u32>) {
+    let path = crate::assets::Assets::locate()
+        .and_then(|a| a.resource("kocka.obj"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let model = crate::assets::import::load_model(&path).unwrap_or_else(|e| panic!("{e}"));
+    let mesh = &model.meshes[0];
+    let positions = mesh
+        .positions
+        .iter()
+        .map(|&p| p * 2.0 - glam::Vec3::ONE)
+        .collect();
+    (positions, mesh.indices.clone())
+}
+
 /// Writes the generated robot head into `dir` the way the course hands out its own: `glava.obj`,
 /// a Blender-style `glava.mtl` whose material `Body` names only
 /// `map_Kd textures\\_Diffuse.png` (the backslash doubled, as in the course's file), and every

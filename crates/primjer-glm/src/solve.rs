@@ -1,43 +1,43 @@
 //! Linear systems of the maths refresher: the 3x3 system by the inverse matrix (task 14),
-//! barycentric coordinates (formulas 7 and 8) and an n x n solver for the interpolating curve of
-//! lab 7's extra task.
+//! barycentric coordinates (formulas 7 and 8) and an n x n solver, the library lab 7's extra task
+//! may use for its interpolating curve ("Možete koristiti biblioteku poput Armadillo").
 
-use glam::{Mat3, Vec3};
+use irg_core::glam::{Mat3, Vec3};
 
-use super::MathError;
-
-/// Relative tolerance for calling a 3x3 matrix singular. The determinant is compared with the
-/// product of the column lengths (Hadamard's bound, the largest |det| those columns can have), so
-/// the test does not depend on the units of the input; f32 carries ~7 digits, hence 1e-6.
-const SINGULAR_3X3: f32 = 1e-6;
-
-/// Relative pivot tolerance of [`solve_n`], in f64: a pivot smaller than this times the largest
-/// matrix element means the remaining rows are (numerically) dependent.
-const SINGULAR_NXN: f64 = 1e-12;
-
-/// `|det(m)|` divided by Hadamard's bound: 1 for orthogonal columns, 0 for dependent ones.
-fn relative_det(m: &Mat3) -> f32 {
-    let bound = m.x_axis.length() * m.y_axis.length() * m.z_axis.length();
-    if bound == 0.0 {
-        0.0
-    } else {
-        m.determinant().abs() / bound
-    }
-}
-
-/// Solves `a * x = b` as the refresher teaches: `x = a^-1 * b`.
-///
-/// # Errors
-/// [`MathError::NonFinite`] for NaN/infinite input, [`MathError::SingularMatrix`] when `a` has no
-/// inverse (determinant ~0 relative to the size of its columns).
-pub fn solve3(a: Mat3, b: Vec3) -> Result<Vec3, MathError> {
-    if !a.is_finite() || !b.is_finite() {
-        return Err(MathError::NonFinite);
-    }
-    if relative_det(&a) <= SINGULAR_3X3 {
-        return Err(MathError::SingularMatrix { size: 3 });
-    }
-    Ok(a.inverse() * b)
+/// What can go wrong when solving a linear system.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolveError {
+    /// The system matrix has no inverse, so there is no unique solution.
+    #[error(
+        "the {size}x{size} system matrix is singular (its determinant is ~0): the equations are \
+         dependent, so there is no unique solution; check that the rows are not multiples of each other"
+    )]
+    SingularMatrix {
+        /// Number of rows (and columns) of the matrix.
+        size: usize,
+    },
+    /// The matrix and the right-hand side do not describe the same system.
+    #[error(
+        "a system with {rhs_len} unknowns needs {expected} matrix elements (row-major n*n), got {found}"
+    )]
+    DimensionMismatch {
+        /// Length of the right-hand side, i.e. n.
+        rhs_len: usize,
+        /// n * n.
+        expected: usize,
+        /// Length of the matrix slice that was passed.
+        found: usize,
+    },
+    /// An input held NaN or infinity, which would silently poison every result.
+    #[error("the input contains NaN or infinity; check where the numbers come from")]
+    NonFinite,
+    /// The three vertices of a triangle do not span a plane, so barycentric coordinates are not
+    /// defined even after the manual's row replacement.
+    #[error(
+        "the triangle is degenerate (its vertices are collinear or coincide): barycentric \
+         coordinates are undefined"
+    )]
+    DegenerateTriangle,
 }
 
 /// Barycentric coordinates `(t1, t2, t3)` with `T = t1 A + t2 B + t3 C` (formula 7), and which row
@@ -49,6 +49,44 @@ pub struct Barycentric {
     /// `Some(i)` when row `i` (0 = x, 1 = y, 2 = z) of system 8 was singular and was replaced by
     /// `t1 + t2 + t3 = 1`, as the manual prescribes; `None` when the plain system was solved.
     pub replaced_row: Option<usize>,
+}
+
+// BEGIN SOLUTION
+// task: when is the 3x3 matrix singular (refresher, Baricentrične koordinate: "matrica nije invertibilna")
+/// Relative tolerance for calling a 3x3 matrix singular. The determinant is compared with the
+/// product of the column lengths (Hadamard's bound, the largest |det| those columns can have), so
+/// the test does not depend on the units of the input; f32 carries ~7 digits, hence 1e-6.
+const SINGULAR_3X3: f32 = 1e-6;
+
+/// `|det(m)|` divided by Hadamard's bound: 1 for orthogonal columns, 0 for dependent ones.
+fn relative_det(m: &Mat3) -> f32 {
+    let bound = m.x_axis.length() * m.y_axis.length() * m.z_axis.length();
+    if bound == 0.0 {
+        0.0
+    } else {
+        m.determinant().abs() / bound
+    }
+}
+// END SOLUTION
+
+/// Solves `a * x = b` as the refresher teaches: `x = a^-1 * b`.
+///
+/// # Errors
+/// [`SolveError::NonFinite`] for NaN/infinite input, [`SolveError::SingularMatrix`] when `a` has no
+/// inverse (determinant ~0 relative to the size of its columns).
+pub fn solve3(a: Mat3, b: Vec3) -> Result<Vec3, SolveError> {
+    if !a.is_finite() || !b.is_finite() {
+        return Err(SolveError::NonFinite);
+    }
+    // BEGIN SOLUTION
+    // task: solve system 14 by the inverse matrix, x = A^-1 b, rejecting a singular A (refresher, Zadatak)
+    // starter: missing!();
+    // starter: Ok(Vec3::ZERO)
+    if relative_det(&a) <= SINGULAR_3X3 {
+        return Err(SolveError::SingularMatrix { size: 3 });
+    }
+    Ok(a.inverse() * b)
+    // END SOLUTION
 }
 
 /// Barycentric coordinates of `t` in the triangle `a, b, c`, by solving system 8 (the matrix with
@@ -64,9 +102,14 @@ pub struct Barycentric {
 /// solution, while after a row replacement the dropped equation is not satisfied.
 ///
 /// # Errors
-/// [`MathError::NonFinite`] for NaN/infinite input; [`MathError::DegenerateTriangle`] when no row
+/// [`SolveError::NonFinite`] for NaN/infinite input; [`SolveError::DegenerateTriangle`] when no row
 /// replacement helps (collinear or coincident vertices).
-pub fn barycentric(a: Vec3, b: Vec3, c: Vec3, t: Vec3) -> Result<Barycentric, MathError> {
+pub fn barycentric(a: Vec3, b: Vec3, c: Vec3, t: Vec3) -> Result<Barycentric, SolveError> {
+    // BEGIN SOLUTION
+    // task: barycentric coordinates of T by system 8, replacing the problematic row by t1 + t2 + t3 = 1 when [A B C] is singular (refresher, Baricentrične koordinate)
+    // starter: missing!();
+    // starter: let _ = (a, b, c, t);
+    // starter: Ok(Barycentric { coords: Vec3::ZERO, replaced_row: None })
     let m = Mat3::from_cols(a, b, c);
     match solve3(m, t) {
         Ok(coords) => {
@@ -75,7 +118,7 @@ pub fn barycentric(a: Vec3, b: Vec3, c: Vec3, t: Vec3) -> Result<Barycentric, Ma
                 replaced_row: None,
             })
         }
-        Err(MathError::SingularMatrix { .. }) => {}
+        Err(SolveError::SingularMatrix { .. }) => {}
         Err(e) => return Err(e),
     }
     let replaced = |row: usize| {
@@ -96,32 +139,38 @@ pub fn barycentric(a: Vec3, b: Vec3, c: Vec3, t: Vec3) -> Result<Barycentric, Ma
             coords,
             replaced_row: Some(best_row),
         }),
-        Err(MathError::SingularMatrix { .. }) => Err(MathError::DegenerateTriangle),
+        Err(SolveError::SingularMatrix { .. }) => Err(SolveError::DegenerateTriangle),
         Err(e) => Err(e),
     }
+    // END SOLUTION
 }
+
+/// Relative pivot tolerance of [`solve_n`], in f64: a pivot smaller than this times the largest
+/// matrix element means the remaining rows are (numerically) dependent.
+const SINGULAR_NXN: f64 = 1e-12;
 
 /// Solves the n x n system `a * x = b` by Gaussian elimination with partial pivoting, in f64.
 /// `a` is row-major (`a[row * n + col]`) and `n = b.len()`.
 ///
-/// This is the one function of `math` that allocates: n is only known at run time (the number of
-/// points the interpolating Bezier curve must pass through).
+/// Not a task of the refresher: it stands for the library (Armadillo in the C++ template) that
+/// lab 7's extra task may use, since glam, like GLM, stops at 4 x 4. It allocates because n is only
+/// known at run time (the number of points the interpolating Bezier curve must pass through).
 ///
 /// # Errors
-/// [`MathError::DimensionMismatch`] when `a.len() != n * n`, [`MathError::NonFinite`] for
-/// NaN/infinite input, [`MathError::SingularMatrix`] when a pivot vanishes relative to the largest
+/// [`SolveError::DimensionMismatch`] when `a.len() != n * n`, [`SolveError::NonFinite`] for
+/// NaN/infinite input, [`SolveError::SingularMatrix`] when a pivot vanishes relative to the largest
 /// element of `a`.
-pub fn solve_n(a: &[f64], b: &[f64]) -> Result<Vec<f64>, MathError> {
+pub fn solve_n(a: &[f64], b: &[f64]) -> Result<Vec<f64>, SolveError> {
     let n = b.len();
     if a.len() != n * n {
-        return Err(MathError::DimensionMismatch {
+        return Err(SolveError::DimensionMismatch {
             rhs_len: n,
             expected: n * n,
             found: a.len(),
         });
     }
     if !a.iter().chain(b).all(|v| v.is_finite()) {
-        return Err(MathError::NonFinite);
+        return Err(SolveError::NonFinite);
     }
     let mut m = a.to_vec();
     let mut x = b.to_vec();
@@ -134,7 +183,7 @@ pub fn solve_n(a: &[f64], b: &[f64]) -> Result<Vec<f64>, MathError> {
             .unwrap_or(col);
         let pivot = m[pivot_row * n + col];
         if pivot.abs() <= tol {
-            return Err(MathError::SingularMatrix { size: n });
+            return Err(SolveError::SingularMatrix { size: n });
         }
         if pivot_row != col {
             for k in 0..n {
@@ -188,12 +237,15 @@ mod tests {
         let m = Mat3::from_cols(Vec3::X, Vec3::Y, Vec3::X + Vec3::Y);
         assert_eq!(
             solve3(m, Vec3::ONE),
-            Err(MathError::SingularMatrix { size: 3 })
+            Err(SolveError::SingularMatrix { size: 3 })
         );
         // Tiny but well-conditioned matrices are not singular: the test is relative.
         let tiny = Mat3::from_diagonal(Vec3::splat(1e-4));
         assert!(solve3(tiny, Vec3::ONE).is_ok());
-        assert_eq!(solve3(Mat3::IDENTITY, Vec3::NAN), Err(MathError::NonFinite));
+        assert_eq!(
+            solve3(Mat3::IDENTITY, Vec3::NAN),
+            Err(SolveError::NonFinite)
+        );
     }
 
     #[test]
@@ -249,7 +301,7 @@ mod tests {
     #[test]
     fn collinear_triangle_has_no_barycentric_coordinates() {
         let r = barycentric(Vec3::X, Vec3::X * 2.0, Vec3::X * 3.0, Vec3::X);
-        assert_eq!(r, Err(MathError::DegenerateTriangle));
+        assert_eq!(r, Err(SolveError::DegenerateTriangle));
     }
 
     #[test]
@@ -264,17 +316,17 @@ mod tests {
         assert_eq!(x, vec![3.0, 2.0]);
         assert_eq!(
             solve_n(&[1.0, 2.0, 2.0, 4.0], &[1.0, 2.0]),
-            Err(MathError::SingularMatrix { size: 2 })
+            Err(SolveError::SingularMatrix { size: 2 })
         );
         assert!(matches!(
             solve_n(&[1.0, 2.0, 3.0], &[1.0, 2.0]),
-            Err(MathError::DimensionMismatch {
+            Err(SolveError::DimensionMismatch {
                 expected: 4,
                 found: 3,
                 ..
             })
         ));
-        assert_eq!(solve_n(&[f64::NAN], &[1.0]), Err(MathError::NonFinite));
+        assert_eq!(solve_n(&[f64::NAN], &[1.0]), Err(SolveError::NonFinite));
         assert_eq!(solve_n(&[], &[]), Ok(vec![]));
     }
 

@@ -5,22 +5,50 @@
 //! Every curve is parameterised over `t` in `[0, 1]`; a `t` outside is clamped (an animation that
 //! overshoots its last frame stays at the end point) and a NaN `t` gives `None`. A curve needs at
 //! least two control points.
+//!
+//! What the lab asks is in solution regions: the Bernstein weights and the point of the curve, the
+//! uniform samples, the interpolating cubic's control polygon, and the extras' tangent and n-point
+//! curve. [`bezier_de_casteljau`] is not a task: it is the independent construction the tests
+//! compare the Bernstein form with.
 
-use glam::{DVec3, Mat4, Vec3, Vec4};
+use irg_core::glam::{DVec3, Vec3};
 
-use super::GeometryError;
-use crate::math::solve_n;
+/// Why a Bezier control polygon cannot be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BezierError {
+    /// The curve needs more points than it was given.
+    #[error("at least {needed} points are needed, {found} were given")]
+    TooFewPoints {
+        /// Minimum number of points.
+        needed: usize,
+        /// Number of points passed.
+        found: usize,
+    },
+    /// A point held NaN or infinity.
+    #[error("the input contains NaN or infinity; check the model or the computation producing it")]
+    NonFinite,
+    /// The linear system of the n-point interpolating curve has no unique solution.
+    #[error(transparent)]
+    Solve(#[from] primjer_glm::SolveError),
+}
 
 /// The Bernstein weights `b_{i,n}(t) = C(n, i) t^i (1 - t)^(n - i)` for `i = 0..=n` (formula 7.8),
 /// in f64 with the binomial coefficient built multiplicatively, `C(n, i+1) = C(n, i) (n - i)/(i + 1)`,
-/// so no factorial overflows: 25 points (C(24, 12) ~ 2.7e6) are far from f64's limits.
-fn bernstein_weights(degree: usize, t: f64) -> impl Iterator<Item = f64> {
+/// so no factorial overflows: 25 points (C(24, 12) ~ 2.7e6) are far from f64's limits. Public, as
+/// the weights the curve, its tangent and both interpolating systems are built from.
+pub fn bernstein_weights(degree: usize, t: f64) -> impl Iterator<Item = f64> {
+    // BEGIN SOLUTION
+    // task: the Bernstein polynomials b_{i,n}(t) = C(n, i) t^i (1 - t)^(n - i), i = 0..=n (7.2, formula 7.8)
+    // starter: missing!();
+    // starter: let _ = (degree, t);
+    // starter: std::iter::empty()
     let s = 1.0 - t;
     (0..=degree).scan(1.0f64, move |binom, i| {
         let w = *binom * t.powi(i as i32) * s.powi((degree - i) as i32);
         *binom *= (degree - i) as f64 / (i + 1) as f64;
         Some(w)
     })
+    // END SOLUTION
 }
 
 /// The clamped parameter, or `None` when the curve cannot be evaluated.
@@ -40,11 +68,17 @@ fn finite(p: DVec3) -> Option<Vec3> {
 /// Returns `None` for fewer than two control points, a NaN `t` or non-finite control points.
 pub fn bezier_bernstein(control: &[Vec3], t: f32) -> Option<Vec3> {
     let t = parameter(control, t)?;
+    // BEGIN SOLUTION
+    // task: the point p(t) = sum of r_i b_{i,n}(t) of the approximating Bezier curve, None when not finite (7.2, formula 7.7)
+    // starter: missing!();
+    // starter: let _ = (control, t);
+    // starter: None
     let sum = control
         .iter()
         .zip(bernstein_weights(control.len() - 1, t))
         .fold(DVec3::ZERO, |acc, (r, w)| acc + r.as_dvec3() * w);
     finite(sum)
+    // END SOLUTION
 }
 
 /// The same point as [`bezier_bernstein`] by de Casteljau's construction: repeated linear
@@ -67,6 +101,11 @@ pub fn bezier_de_casteljau(control: &[Vec3], t: f32) -> Option<Vec3> {
 /// `normalize_or_zero`/`try_normalize`. `None` in the same cases as [`bezier_bernstein`].
 pub fn bezier_tangent(control: &[Vec3], t: f32) -> Option<Vec3> {
     let t = parameter(control, t)?;
+    // BEGIN SOLUTION
+    // task: the tangent p'(t) = n sum of (r_{i+1} - r_i) b_{i,n-1}(t), exact instead of two nearby points (7.2, extra task 1: look along the tangent, 0.5 points)
+    // starter: missing!();
+    // starter: let _ = (control, t);
+    // starter: None
     let n = control.len() - 1;
     let sum = control
         .windows(2)
@@ -75,16 +114,23 @@ pub fn bezier_tangent(control: &[Vec3], t: f32) -> Option<Vec3> {
             acc + (pair[1] - pair[0]).as_dvec3() * w
         });
     finite(sum * n as f64)
+    // END SOLUTION
 }
 
 /// `n_points` points of the approximating curve at uniformly spaced parameters `t = i / (n - 1)`
 /// (lab 7: for four points, `t = 0/3, 1/3, 2/3, 3/3`), ready for `GL_LINE_STRIP`. One point gives
 /// the start of the curve. Empty when the curve cannot be evaluated (see [`bezier_bernstein`]).
 pub fn sample_uniform(control: &[Vec3], n_points: usize) -> Vec<Vec3> {
+    // BEGIN SOLUTION
+    // task: n points of the curve at uniform t = i / (n - 1), e.g. t = 0/3, 1/3, 2/3, 3/3 for four (7.2)
+    // starter: missing!();
+    // starter: let _ = (control, n_points);
+    // starter: Vec::new()
     let steps = n_points.saturating_sub(1).max(1) as f32;
     (0..n_points)
         .map_while(|i| bezier_bernstein(control, i as f32 / steps))
         .collect()
+    // END SOLUTION
 }
 
 /// Control polygon `r_0..r_3` of the cubic Bezier curve that passes through `p_0..p_3` at
@@ -96,11 +142,15 @@ pub fn sample_uniform(control: &[Vec3], n_points: usize) -> Vec<Vec3> {
 /// points just give a degenerate (constant or straight) curve.
 ///
 /// # Errors
-/// [`GeometryError::NonFinite`] when a point is NaN or infinite.
-pub fn interpolating_cubic_control(p: [Vec3; 4]) -> Result<[Vec3; 4], GeometryError> {
+/// [`BezierError::NonFinite`] when a point is NaN or infinite.
+pub fn interpolating_cubic_control(p: [Vec3; 4]) -> Result<[Vec3; 4], BezierError> {
     if !p.iter().all(|v| v.is_finite()) {
-        return Err(GeometryError::NonFinite);
+        return Err(BezierError::NonFinite);
     }
+    // BEGIN SOLUTION
+    // task: the control polygon R = B^-1 P of the cubic through the four points at t = 0, 1/3, 2/3, 1 (7.2, book 7.3.2, formula 7.17)
+    // starter: missing!();
+    // starter: Ok(p)
     // Row k holds b_{0..3,3}(k/3); glam takes columns, hence the transpose.
     let rows = [0.0, 1.0, 2.0, 3.0].map(|k: f64| {
         let mut row = [0.0f32; 4];
@@ -109,32 +159,41 @@ pub fn interpolating_cubic_control(p: [Vec3; 4]) -> Result<[Vec3; 4], GeometryEr
         }
         row
     });
-    let inverse = Mat4::from_cols_array_2d(&rows).transpose().inverse();
-    let [x, y, z] = [0, 1, 2].map(|axis| inverse * Vec4::from_array(p.map(|v| v[axis])));
+    let inverse = irg_core::glam::Mat4::from_cols_array_2d(&rows)
+        .transpose()
+        .inverse();
+    let [x, y, z] =
+        [0, 1, 2].map(|axis| inverse * irg_core::glam::Vec4::from_array(p.map(|v| v[axis])));
     Ok([0, 1, 2, 3].map(|i| Vec3::new(x[i], y[i], z[i])))
+    // END SOLUTION
 }
 
 /// Control polygon of the Bezier curve of degree `n - 1` through all `n` points, point `k` at
 /// `t = k / (n - 1)` (lab 7's extra task): the n x n Bernstein system is solved with
-/// [`solve_n`] for each coordinate.
+/// [`primjer_glm::solve_n`] for each coordinate, the library the manual suggests (Armadillo in the
+/// C++ template) because glm stops at 4x4.
 ///
 /// High degrees interpolate exactly but oscillate between the points (and the system's condition
 /// grows with n), which is why the lab's main task uses only the last four points.
 ///
 /// # Errors
-/// [`GeometryError::TooFewPoints`] for fewer than two points, [`GeometryError::NonFinite`] for a
-/// NaN or infinite point, [`GeometryError::Math`] should the system be singular.
-pub fn interpolating_control_n(points: &[Vec3]) -> Result<Vec<Vec3>, GeometryError> {
+/// [`BezierError::TooFewPoints`] for fewer than two points, [`BezierError::NonFinite`] for a NaN
+/// or infinite point, [`BezierError::Solve`] should the system be singular.
+pub fn interpolating_control_n(points: &[Vec3]) -> Result<Vec<Vec3>, BezierError> {
     let n = points.len();
     if n < 2 {
-        return Err(GeometryError::TooFewPoints {
+        return Err(BezierError::TooFewPoints {
             needed: 2,
             found: n,
         });
     }
     if !points.iter().all(|v| v.is_finite()) {
-        return Err(GeometryError::NonFinite);
+        return Err(BezierError::NonFinite);
     }
+    // BEGIN SOLUTION
+    // task: the control polygon of the curve through all n points, point k at t = k / (n - 1): the n x n Bernstein system, solved per coordinate with primjer_glm::solve_n (7.2, extra task 4, 1.0 point)
+    // starter: missing!();
+    // starter: Ok(points.to_vec())
     let degree = n - 1;
     let matrix: Vec<f64> = (0..n)
         .flat_map(|k| bernstein_weights(degree, k as f64 / degree as f64))
@@ -142,16 +201,17 @@ pub fn interpolating_control_n(points: &[Vec3]) -> Result<Vec<Vec3>, GeometryErr
     let mut coords = [Vec::new(), Vec::new(), Vec::new()];
     for (axis, out) in coords.iter_mut().enumerate() {
         let rhs: Vec<f64> = points.iter().map(|p| f64::from(p[axis])).collect();
-        *out = solve_n(&matrix, &rhs)?;
+        *out = primjer_glm::solve_n(&matrix, &rhs)?;
     }
     let [x, y, z] = coords;
     Ok((0..n)
         .map(|i| DVec3::new(x[i], y[i], z[i]).as_vec3())
         .collect())
+    // END SOLUTION
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use proptest::prelude::*;
 
@@ -163,7 +223,8 @@ mod tests {
         )
     }
 
-    fn square() -> Vec<Vec3> {
+    /// Four control points of a cubic in general position, shared with the `Curve` tests.
+    pub(crate) fn square() -> Vec<Vec3> {
         vec![
             Vec3::ZERO,
             Vec3::new(1.0, 2.0, 0.0),
@@ -250,7 +311,7 @@ mod tests {
         assert!(same.iter().all(|v| (*v - Vec3::ONE).length() < 1e-5));
         assert_eq!(
             interpolating_cubic_control([Vec3::NAN, Vec3::ONE, Vec3::ONE, Vec3::ONE]),
-            Err(GeometryError::NonFinite)
+            Err(BezierError::NonFinite)
         );
     }
 
@@ -264,14 +325,14 @@ mod tests {
         }
         assert_eq!(
             interpolating_control_n(&p[..1]),
-            Err(GeometryError::TooFewPoints {
+            Err(BezierError::TooFewPoints {
                 needed: 2,
                 found: 1
             })
         );
         assert_eq!(
             interpolating_control_n(&[Vec3::ZERO, Vec3::INFINITY]),
-            Err(GeometryError::NonFinite)
+            Err(BezierError::NonFinite)
         );
     }
 

@@ -1,18 +1,31 @@
-//! Back-face tests of lab 6: algorithms 1 and 2 in the scene, algorithm 3 after projection.
+//! The back-face tests of lab 6 on the CPU: algorithms 1 and 2 in the scene, algorithm 3 after
+//! projection. They decide as the geometry shaders do (`shaders/vjezba6/cull_*.geom`), so the tests
+//! can say which faces the GPU must keep.
 
-use glam::{Mat3, Mat4, Vec3, Vec4};
-
-use super::{triangles, GeometryError};
-use crate::math::Plane;
+use irg_core::geometry::GeometryError;
+use irg_core::glam::{Mat4, Vec3, Vec4};
 
 /// Algorithm 1 (before projection): the triangle `a, b, c` is a front face when the eye lies above
-/// its plane, `a*eye_x + b*eye_y + c*eye_z + d > 0`, with the plane by formulas 4.2 and 4.3.
+/// its plane, `a*eye_x + b*eye_y + c*eye_z + d > 0`, with the plane by formulas 4.2 and 4.3: the
+/// normal `n = (b - a) x (c - a)` of the counter-clockwise vertices and `d = -n . a`.
 ///
 /// Algorithm 2 (`n . (eye - centroid) > 0`) gives the same answer: the centroid lies in the plane,
 /// so `n . centroid = -d` and the two expressions are equal. A degenerate triangle is never front
 /// facing (it has no side to show). Exactly edge-on faces (value 0) count as back faces.
 pub fn is_front_facing_scene(a: Vec3, b: Vec3, c: Vec3, eye: Vec3) -> bool {
-    Plane::from_points(a, b, c).is_some_and(|p| p.eval(eye) > 0.0)
+    // BEGIN SOLUTION
+    // task: lab 6 (6.3), algorithm 1 or 2 on the CPU: whether the eye lies above the triangle's plane (the tests' reference for cull_scene.geom)
+    // starter: missing!();
+    // starter: let _ = (a, b, c, eye);
+    // starter: true
+    let n = (b - a).cross(c - a);
+    // A zero normal (collinear vertices) would put every eye "on" the plane.
+    if n == Vec3::ZERO || !n.is_finite() || !a.is_finite() {
+        return false;
+    }
+    let d = -n.dot(a);
+    n.dot(eye) + d > 0.0
+    // END SOLUTION
 }
 
 /// Algorithm 3 (after projection): from clip-space vertices (`proj * view * model * V`), divide by
@@ -24,13 +37,19 @@ pub fn is_front_facing_scene(a: Vec3, b: Vec3, c: Vec3, eye: Vec3) -> bool {
 /// determinant of the `(x, y, w)` columns is used instead: it equals the projected signed area times
 /// `w_a w_b w_c`, and it is the orientation of the part that survives clipping.
 pub fn is_front_facing_clip(a: Vec4, b: Vec4, c: Vec4) -> bool {
+    // BEGIN SOLUTION
+    // task: lab 6 (6.3), algorithm 3 on the CPU: whether the projected triangle runs counter-clockwise after dividing by w (the tests' reference for cull_clip.geom)
+    // starter: missing!();
+    // starter: let _ = (a, b, c);
+    // starter: true
     if a.w > 0.0 && b.w > 0.0 && c.w > 0.0 {
         let [p, q, r] = [a, b, c].map(|v| v.truncate().truncate() / v.w);
         (q - p).perp_dot(r - p) > 0.0
     } else {
         let xyw = |v: Vec4| Vec3::new(v.x, v.y, v.w);
-        Mat3::from_cols(xyw(a), xyw(b), xyw(c)).determinant() > 0.0
+        irg_core::glam::Mat3::from_cols(xyw(a), xyw(b), xyw(c)).determinant() > 0.0
     }
+    // END SOLUTION
 }
 
 /// Per-triangle front-face flags of a mesh by both tests.
@@ -53,8 +72,24 @@ pub fn front_faces(
     eye: Vec3,
     view_proj: Mat4,
 ) -> Result<FrontFaces, GeometryError> {
-    let (scene, projected) = triangles(positions, indices)?
-        .map(|(_, [a, b, c])| {
+    if !indices.chunks_exact(3).remainder().is_empty() {
+        return Err(GeometryError::IndexCount { len: indices.len() });
+    }
+    if let Some((pos, &index)) = indices
+        .iter()
+        .enumerate()
+        .find(|&(_, &i)| i as usize >= positions.len())
+    {
+        return Err(GeometryError::IndexOutOfRange {
+            triangle: pos / 3,
+            index,
+            vertex_count: positions.len(),
+        });
+    }
+    let (scene, projected) = indices
+        .chunks_exact(3)
+        .map(|t| {
+            let [a, b, c] = [0, 1, 2].map(|k| positions[t[k] as usize]);
             let [pa, pb, pc] = [a, b, c].map(|v| view_proj * v.extend(1.0));
             (
                 is_front_facing_scene(a, b, c, eye),
@@ -67,13 +102,21 @@ pub fn front_faces(
 
 #[cfg(test)]
 mod tests {
-    use super::super::test_meshes::cube;
     use super::*;
-    use crate::math::{frustum, look_at};
     use proptest::prelude::*;
 
+    use irg_core::testing::kocka as cube;
+
+    /// The unit outward normal of a counter-clockwise triangle.
+    fn normal(a: Vec3, b: Vec3, c: Vec3) -> Vec3 {
+        (b - a).cross(c - a).normalize()
+    }
+
+    /// Lab 5's projection and a view of the origin from `eye`, by glam (lab 6 may use either of
+    /// lab 5's programs; these tests need no particular builder).
     fn view_proj(eye: Vec3) -> Mat4 {
-        frustum(-0.5, 0.5, -0.5, 0.5, 1.0, 100.0).unwrap() * look_at(eye, Vec3::ZERO, Vec3::Y)
+        Mat4::frustum_rh_gl(-0.5, 0.5, -0.5, 0.5, 1.0, 100.0)
+            * Mat4::look_at_rh(eye, Vec3::ZERO, Vec3::Y)
     }
 
     /// Lab 5's eye (3, 4, 1) lies exactly in the plane of the normalised cube's face z = 1, so
@@ -90,8 +133,7 @@ mod tests {
         assert_eq!(f.scene.iter().filter(|&&v| v).count(), 6);
         for (t, front) in i.chunks(3).zip(&f.scene) {
             let [a, b, c] = [0, 1, 2].map(|k| p[t[k] as usize]);
-            let n = super::super::face_normal(a, b, c);
-            assert_eq!(*front, n.dot(Vec3::ONE) > 0.0, "{t:?}");
+            assert_eq!(*front, normal(a, b, c).dot(Vec3::ONE) > 0.0, "{t:?}");
         }
     }
 
@@ -134,8 +176,8 @@ mod tests {
         // A big CCW (seen from +z) triangle in the plane z = 0 around an eye at z = 1 looking
         // down -z: one vertex far behind the eye still leaves the visible part front facing.
         let eye = Vec3::new(0.0, 0.0, 1.0);
-        let vp = frustum(-0.5, 0.5, -0.5, 0.5, 0.5, 100.0).unwrap()
-            * look_at(eye, Vec3::new(0.0, -1.0, 0.0), Vec3::Z);
+        let vp = Mat4::frustum_rh_gl(-0.5, 0.5, -0.5, 0.5, 0.5, 100.0)
+            * Mat4::look_at_rh(eye, Vec3::new(0.0, -1.0, 0.0), Vec3::Z);
         let (a, b, c) = (
             Vec3::new(-5.0, -5.0, 0.0),
             Vec3::new(5.0, -5.0, 0.0),
@@ -146,6 +188,23 @@ mod tests {
         assert!(is_front_facing_scene(a, b, c, eye));
         assert!(is_front_facing_clip(pa, pb, pc));
         assert!(!is_front_facing_clip(pa, pc, pb));
+    }
+
+    #[test]
+    fn malformed_index_lists_are_errors() {
+        let (p, _) = cube();
+        assert_eq!(
+            front_faces(&p, &[0, 1], Vec3::Z, Mat4::IDENTITY),
+            Err(GeometryError::IndexCount { len: 2 })
+        );
+        assert_eq!(
+            front_faces(&p, &[0, 1, 2, 0, 1, 8], Vec3::Z, Mat4::IDENTITY),
+            Err(GeometryError::IndexOutOfRange {
+                triangle: 1,
+                index: 8,
+                vertex_count: 8
+            })
+        );
     }
 
     proptest! {
@@ -160,8 +219,7 @@ mod tests {
             let f = front_faces(&p, &i, eye, view_proj(eye)).unwrap();
             for (k, t) in i.chunks(3).enumerate() {
                 let [a, b, c] = [0, 1, 2].map(|j| p[t[j] as usize]);
-                let n = super::super::face_normal(a, b, c);
-                let cos = n.dot((eye - a).normalize());
+                let cos = normal(a, b, c).dot((eye - a).normalize());
                 if cos.abs() > 1e-3 {
                     prop_assert_eq!(f.scene[k], f.projected[k], "triangle {} cos {}", k, cos);
                 }

@@ -5,8 +5,9 @@
 //! A polygon is a slice of vertices in drawing order; the last vertex connects back to the first.
 //! With y growing upwards (origin bottom-left), a positive shoelace area means counter-clockwise.
 
-use super::{ClipRect, Color, Grafika};
-use glam::{IVec2, Vec2};
+use irg_core::glam::{IVec2, Vec2};
+use irg_core::raster::{Color, Grafika};
+use vjezba1::{draw_line, ClipRect};
 
 /// Vertices must lie within `±MAX_COORD`, far beyond any raster, so that the edge equations and
 /// the fill's scanline intersections are exact in `i64` (products stay below 2^58).
@@ -72,6 +73,11 @@ pub struct EdgeEquation {
 impl EdgeEquation {
     /// The equation of the edge from `from` to `to`.
     fn through(from: IVec2, to: IVec2) -> EdgeEquation {
+        // BEGIN SOLUTION
+        // task: the equation a x + b y + c = 0 of the edge from `from` to `to`, as the manual gives it (lab 2, 4.2.3)
+        // starter: missing!();
+        // starter: let _ = (from, to);
+        // starter: EdgeEquation { a: 0, b: 0, c: 0 }
         let (x0, y0, x1, y1) = (
             i64::from(from.x),
             i64::from(from.y),
@@ -83,6 +89,7 @@ impl EdgeEquation {
             b: x1 - x0,
             c: x0 * y1 - x1 * y0,
         }
+        // END SOLUTION
     }
 
     /// `a x + b y + c` at `p`: zero on the edge's line, positive to its left, negative to its
@@ -99,8 +106,9 @@ fn edges(poly: &[IVec2]) -> impl Iterator<Item = (IVec2, IVec2)> + Clone + '_ {
         .zip(poly.iter().copied().cycle().skip(1))
 }
 
-/// `(a - o) x (b - o)`: positive when `o -> a -> b` turns left. `i128` so any `i32` input is exact.
-fn cross(o: IVec2, a: IVec2, b: IVec2) -> i128 {
+/// `(a - o) x (b - o)`: positive when `o -> a -> b` turns left, negative when it turns right, zero
+/// when the three points are on one line. `i128` so any `i32` input is exact.
+pub fn cross(o: IVec2, a: IVec2, b: IVec2) -> i128 {
     let d = |p: IVec2| {
         (
             i128::from(p.x) - i128::from(o.x),
@@ -114,9 +122,15 @@ fn cross(o: IVec2, a: IVec2, b: IVec2) -> i128 {
 /// Twice the signed area by the shoelace formula: positive for counter-clockwise vertices
 /// (y up), negative for clockwise, zero for degenerate ones. Twice, so it stays an exact integer.
 pub fn signed_area2(poly: &[IVec2]) -> i128 {
+    // BEGIN SOLUTION
+    // task: the vertex order from the sign of the polygon's (shoelace) area (lab 2, 2.1 question 3)
+    // starter: missing!();
+    // starter: let _ = poly;
+    // starter: 0
     edges(poly)
         .map(|(p, q)| i128::from(p.x) * i128::from(q.y) - i128::from(q.x) * i128::from(p.y))
         .sum()
+    // END SOLUTION
 }
 
 /// The vertex order, from the sign of the signed area (lab 2 question 3).
@@ -167,10 +181,14 @@ pub fn edge_equations(
 /// line between its neighbours is allowed (convex, not strictly); one that folds the boundary back
 /// on itself is not.
 pub fn is_convex(poly: &[IVec2]) -> bool {
-    validate(poly).is_ok() && turns_are_convex(poly)
-}
-
-fn turns_are_convex(poly: &[IVec2]) -> bool {
+    // BEGIN SOLUTION
+    // task: whether a polygon is convex: every turn the same way, the boundary around once (lab 2, 2.2)
+    // starter: missing!();
+    // starter: let _ = poly;
+    // starter: true
+    if validate(poly).is_err() {
+        return false;
+    }
     let n = poly.len();
     let mut turn_sign = 0;
     for i in 0..n {
@@ -203,6 +221,7 @@ fn turns_are_convex(poly: &[IVec2]) -> bool {
         .filter(|(s, t)| s != t)
         .count();
     flips <= 2
+    // END SOLUTION
 }
 
 /// Whether appending `new` keeps the polygon under construction convex (lab 2: warn the user when
@@ -210,6 +229,11 @@ fn turns_are_convex(poly: &[IVec2]) -> bool {
 /// (with `new`) are still on one line the answer is `true`: nothing is concave yet, and the first
 /// vertex off the line decides (a middle vertex that folded back is caught then).
 pub fn would_stay_convex(poly: &[IVec2], new: IVec2) -> bool {
+    // BEGIN SOLUTION
+    // task: whether adding a vertex keeps the polygon convex, to warn the user when not (lab 2, 2.2)
+    // starter: missing!();
+    // starter: let _ = (poly, new);
+    // starter: true
     if poly.contains(&new) {
         return false;
     }
@@ -220,6 +244,7 @@ pub fn would_stay_convex(poly: &[IVec2], new: IVec2) -> bool {
         .iter()
         .all(|&p| cross(candidate[0], candidate[candidate.len() - 1], p) == 0);
     all_collinear || is_convex(&candidate)
+    // END SOLUTION
 }
 
 /// Point-polygon test with the edge equations (book 4.2.3): inside a convex polygon a point is on
@@ -227,6 +252,11 @@ pub fn would_stay_convex(poly: &[IVec2], new: IVec2) -> bool {
 /// <= 0" works for either vertex order without computing it first (lab 2 question 5). For a
 /// concave polygon the result is only right where all edges happen to agree (extra question 2).
 pub fn classify_point(poly: &[IVec2], p: IVec2) -> Result<PointClass, PolygonError> {
+    // BEGIN SOLUTION
+    // task: the point-polygon test with the edge equations: inside, on an edge or outside (lab 2, 4.2.3)
+    // starter: missing!();
+    // starter: let _ = (poly, p);
+    // starter: Ok(PointClass::Outside)
     let (mut left, mut right, mut on) = (false, false, false);
     for e in edge_equations(poly)? {
         match e.eval(p).signum() {
@@ -242,6 +272,7 @@ pub fn classify_point(poly: &[IVec2], p: IVec2) -> Result<PointClass, PolygonErr
     } else {
         PointClass::Inside
     })
+    // END SOLUTION
 }
 
 /// The convex scanline fill of book 4.2.4. For each row `y` from the lowest to the highest
@@ -262,6 +293,11 @@ pub fn fill_convex(
     clip: Option<ClipRect>,
     mut span: impl FnMut(i32, i32, i32),
 ) -> Result<(), PolygonError> {
+    // BEGIN SOLUTION
+    // task: the convex scanline fill, L from the left edges and D from the right ones, for either vertex order (lab 2, 4.2.4)
+    // starter: missing!();
+    // starter: let _ = (poly, clip, &mut span);
+    // starter: Ok(())
     let left_edges_go_down = validate(poly)? == Orientation::CounterClockwise;
     let (mut y_from, mut y_to) = poly.iter().fold((i32::MAX, i32::MIN), |(lo, hi), v| {
         (lo.min(v.y), hi.max(v.y))
@@ -295,6 +331,7 @@ pub fn fill_convex(
         }
     }
     Ok(())
+    // END SOLUTION
 }
 
 /// The interior angle, in degrees, at the middle one of the last three vertices (lab 2 extra
@@ -302,6 +339,11 @@ pub fn fill_convex(
 /// the polygon's way, and 360 minus it at a reflex vertex. `None` with fewer than three vertices
 /// or when the middle vertex equals a neighbour.
 pub fn interior_angle_deg(poly: &[IVec2]) -> Option<f64> {
+    // BEGIN SOLUTION
+    // task: the interior angle the last three vertices make (lab 2 extra task, 0.2 points)
+    // starter: missing!();
+    // starter: let _ = poly;
+    // starter: None
     let &[a, b, c] = poly.last_chunk::<3>()?;
     if a == b || b == c {
         return None;
@@ -316,29 +358,47 @@ pub fn interior_angle_deg(poly: &[IVec2]) -> Option<f64> {
         Orientation::Degenerate => false,
     };
     Some(if reflex { 360.0 - angle } else { angle })
+    // END SOLUTION
 }
 
 /// Distance from `p` to the nearest vertex (lab 2 extra task), `None` for no vertices.
 pub fn distance_to_nearest_vertex(poly: &[IVec2], p: Vec2) -> Option<f32> {
+    // BEGIN SOLUTION
+    // task: the distance from a fragment to the polygon's nearest vertex (lab 2 extra task, 0.3 points)
+    // starter: missing!();
+    // starter: let _ = (poly, p);
+    // starter: None
     poly.iter()
         .map(|v| v.as_vec2().distance(p))
         .reduce(f32::min)
+    // END SOLUTION
 }
 
 /// Distance from `p` to the nearest edge, as a segment, including the closing edge (lab 2 extra
 /// task). `None` with fewer than two vertices.
 pub fn distance_to_nearest_edge(poly: &[IVec2], p: Vec2) -> Option<f32> {
+    // BEGIN SOLUTION
+    // task: the distance from a fragment to the polygon's nearest edge (lab 2 extra task, 0.5 points)
+    // starter: missing!();
+    // starter: let _ = (poly, p);
+    // starter: None
     if poly.len() < 2 {
         return None;
     }
     edges(poly)
         .map(|(a, b)| distance_to_segment(p, a.as_vec2(), b.as_vec2()))
         .reduce(f32::min)
+    // END SOLUTION
 }
 
 /// Distance from `p` to the segment `a`-`b`: to the nearest point of the segment, which is the
 /// foot of the perpendicular when it falls between the ends and the nearer end otherwise.
 pub fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f32 {
+    // BEGIN SOLUTION
+    // task: the distance from a fragment to the polygon's nearest edge (lab 2 extra task, 0.5 points)
+    // starter: missing!();
+    // starter: let _ = (p, a, b);
+    // starter: 0.0
     let ab = b - a;
     let len2 = ab.length_squared();
     if len2 == 0.0 {
@@ -346,34 +406,34 @@ pub fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f32 {
     }
     let t = ((p - a).dot(ab) / len2).clamp(0.0, 1.0);
     p.distance(a + ab * t)
+    // END SOLUTION
 }
 
-impl Grafika {
-    /// Fills a convex polygon with `c` ([`fill_convex`] cut to the raster).
-    pub fn fill_polygon(&mut self, poly: &[IVec2], c: Color) -> Result<(), PolygonError> {
-        fill_convex(poly, Some(self.bounds()), |y, x0, x1| {
-            self.fill_span(y, x0, x1, c)
-        })
-    }
+/// Fills a convex polygon with `c` on `g` ([`fill_convex`] cut to the raster).
+pub fn fill_polygon(g: &mut Grafika, poly: &[IVec2], c: Color) -> Result<(), PolygonError> {
+    let bounds = ClipRect::from_size(g.width(), g.height());
+    fill_convex(poly, Some(bounds), |y, x0, x1| g.fill_span(y, x0, x1, c))
+}
 
-    /// Fills a convex polygon with a colour per fragment, `color(x, y)`, for shading by distance.
-    pub fn fill_polygon_with(
-        &mut self,
-        poly: &[IVec2],
-        mut color: impl FnMut(i32, i32) -> Color,
-    ) -> Result<(), PolygonError> {
-        fill_convex(poly, Some(self.bounds()), |y, x0, x1| {
-            self.fill_span_with(y, x0, x1, &mut color)
-        })
-    }
+/// Fills a convex polygon on `g` with a colour per fragment, `color(x, y)`, for shading by
+/// distance.
+pub fn fill_polygon_with(
+    g: &mut Grafika,
+    poly: &[IVec2],
+    mut color: impl FnMut(i32, i32) -> Color,
+) -> Result<(), PolygonError> {
+    let bounds = ClipRect::from_size(g.width(), g.height());
+    fill_convex(poly, Some(bounds), |y, x0, x1| {
+        g.fill_span_with(y, x0, x1, &mut color)
+    })
+}
 
-    /// Draws the closed outline of `poly` with Bresenham lines (one vertex gives a point, two a
-    /// segment), discarding fragments outside `clip`. Also draws a [`ClipRect`]'s border via
-    /// [`ClipRect::corners`].
-    pub fn draw_polygon_outline(&mut self, poly: &[IVec2], c: Color, clip: Option<ClipRect>) {
-        for (p, q) in edges(poly) {
-            self.draw_line(p, q, c, clip);
-        }
+/// Draws the closed outline of `poly` on `g` with lab 1's Bresenham lines (one vertex gives a
+/// point, two a segment), discarding fragments outside `clip`. Also draws a [`ClipRect`]'s border
+/// via [`ClipRect::corners`].
+pub fn draw_polygon_outline(g: &mut Grafika, poly: &[IVec2], c: Color, clip: Option<ClipRect>) {
+    for (p, q) in edges(poly) {
+        draw_line(g, p, q, c, clip);
     }
 }
 
@@ -434,7 +494,7 @@ mod tests {
         assert_eq!(validate(&far), Err(PolygonError::OutOfRange(far[0])));
         assert!(classify_point(&[], p(0, 0)).is_err());
         assert!(fill_convex(&far, None, |_, _, _| panic!("filled")).is_err());
-        assert!(Grafika::new(4, 4).fill_polygon(&sq2(), Color::RED).is_err());
+        assert!(fill_polygon(&mut Grafika::new(4, 4), &sq2(), Color::RED).is_err());
         assert!(!PolygonError::ZeroArea.to_string().is_empty());
     }
 
@@ -575,19 +635,23 @@ mod tests {
     #[test]
     fn grafika_fill_and_outline() {
         let mut g = Grafika::new(12, 12);
-        g.fill_polygon(&square_ccw(), Color::RED).unwrap();
+        fill_polygon(&mut g, &square_ccw(), Color::RED).unwrap();
         assert_eq!(g.pixel(10, 10), Some(Color::RED));
         assert_eq!(g.pixel(11, 10), Some(Color::BLACK));
         let big = pts(&[(-50, -50), (50, -50), (50, 50), (-50, 50)]);
-        g.fill_polygon_with(&big, |x, y| Color::rgb(x as u8, y as u8, 0))
-            .unwrap();
+        fill_polygon_with(&mut g, &big, |x, y| Color::rgb(x as u8, y as u8, 0)).unwrap();
         assert_eq!(g.pixel(3, 7), Some(Color::rgb(3, 7, 0)));
         g.clear();
-        g.draw_polygon_outline(&ClipRect::new(2, 2, 6, 5).corners(), Color::GREEN, None);
+        draw_polygon_outline(
+            &mut g,
+            &ClipRect::new(2, 2, 6, 5).corners(),
+            Color::GREEN,
+            None,
+        );
         assert_eq!(g.pixel(2, 2), Some(Color::GREEN));
         assert_eq!(g.pixel(6, 4), Some(Color::GREEN));
         assert_eq!(g.pixel(4, 4), Some(Color::BLACK));
-        g.draw_polygon_outline(&[IVec2::new(1, 1)], Color::BLUE, None);
+        draw_polygon_outline(&mut g, &[IVec2::new(1, 1)], Color::BLUE, None);
         assert_eq!(g.pixel(1, 1), Some(Color::BLUE));
     }
 
@@ -617,13 +681,19 @@ mod tests {
     }
 
     #[test]
-    fn distances() {
+    fn distances_to_the_nearest_vertex() {
         let sq = square_ccw();
         let d = |p: (f32, f32)| Vec2::new(p.0, p.1);
         assert_eq!(distance_to_nearest_vertex(&sq, d((3.0, 4.0))), Some(5.0));
+        assert_eq!(distance_to_nearest_vertex(&[], d((0.0, 0.0))), None);
+    }
+
+    #[test]
+    fn distances_to_the_nearest_edge() {
+        let sq = square_ccw();
+        let d = |p: (f32, f32)| Vec2::new(p.0, p.1);
         assert_eq!(distance_to_nearest_edge(&sq, d((3.0, 4.0))), Some(3.0));
         assert_eq!(distance_to_nearest_edge(&sq, d((13.0, 14.0))), Some(5.0));
-        assert_eq!(distance_to_nearest_vertex(&[], d((0.0, 0.0))), None);
         assert_eq!(distance_to_nearest_edge(&sq[..1], d((0.0, 0.0))), None);
         assert_eq!(
             distance_to_segment(d((1.0, 1.0)), d((0.0, 0.0)), d((0.0, 0.0))),

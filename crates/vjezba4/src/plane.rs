@@ -1,6 +1,7 @@
-//! The plane equation of lab 4, `ax + by + cz + d = 0` (formula 4.1).
+//! The plane equation of lab 4, `ax + by + cz + d = 0` (formula 4.1), from three vertices of a
+//! triangle (formulas 4.2 to 4.4).
 
-use glam::Vec3;
+use irg_core::glam::Vec3;
 
 /// A plane `ax + by + cz + d = 0`; `(a, b, c)` is its normal, not necessarily of unit length.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,6 +24,11 @@ impl Plane {
     /// Returns `None` when the points are collinear (the cross product is zero) or not finite:
     /// such a triangle lies in no unique plane, and a zero normal would make every point "on" it.
     pub fn from_points(v1: Vec3, v2: Vec3, v3: Vec3) -> Option<Plane> {
+        // BEGIN SOLUTION
+        // task: the plane of a triangle: normal n = (V2 - V1) x (V3 - V1) and d = -n . V1 (lab 4, formulas 4.2 to 4.4)
+        // starter: missing!();
+        // starter: let _ = (v1, v2, v3);
+        // starter: None
         let n = (v2 - v1).cross(v3 - v1);
         if n == Vec3::ZERO || !n.is_finite() || !v1.is_finite() {
             return None;
@@ -33,6 +39,7 @@ impl Plane {
             c: n.z,
             d: -n.dot(v1),
         })
+        // END SOLUTION
     }
 
     /// The normal `(a, b, c)` as computed, unnormalised.
@@ -44,7 +51,13 @@ impl Plane {
     /// points to), zero on it, negative below. Its magnitude scales with the normal's length, i.e.
     /// with the triangle's area.
     pub fn eval(&self, p: Vec3) -> f32 {
+        // BEGIN SOLUTION
+        // task: the test value ax + by + cz + d of a point and a plane (lab 4, relation of a point and a body)
+        // starter: missing!();
+        // starter: let _ = p;
+        // starter: 0.0
         self.normal().dot(p) + self.d
+        // END SOLUTION
     }
 
     /// [`Plane::eval`] divided by the normal's length: the signed distance of `p` from the plane,

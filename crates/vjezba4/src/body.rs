@@ -1,10 +1,10 @@
 //! Relation of a point and a body (lab 4): the plane test for convex bodies and ray casting for
 //! any closed mesh (the manual's closing question of the chapter).
 
-use glam::{DVec3, Vec3};
+use irg_core::geometry::{triangles, GeometryError};
+use irg_core::glam::{DVec3, Vec3};
 
-use super::{triangles, Aabb, GeometryError};
-use crate::math::Plane;
+use crate::Plane;
 
 /// Where a point lies relative to a body.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -37,6 +37,11 @@ pub fn planes_of(positions: &[Vec3], indices: &[u32]) -> Result<Vec<Plane>, Geom
 /// describes no body, so every point is outside. For a concave body the answer is wrong in
 /// general (use [`point_in_mesh_ray_cast`]).
 pub fn classify_point_convex(planes: &[Plane], p: Vec3, eps: f32) -> BodyPoint {
+    // BEGIN SOLUTION
+    // task: the point and the convex body: inside below every plane, on the surface on some and below the rest, outside above any (lab 4, relation of a point and a body)
+    // starter: missing!();
+    // starter: let _ = (planes, p, eps);
+    // starter: BodyPoint::Outside
     if planes.is_empty() {
         return BodyPoint::Outside;
     }
@@ -53,6 +58,7 @@ pub fn classify_point_convex(planes: &[Plane], p: Vec3, eps: f32) -> BodyPoint {
     } else {
         BodyPoint::Inside
     }
+    // END SOLUTION
 }
 
 /// Rays tried in turn by [`point_in_mesh_ray_cast`]. None is parallel to an axis or to a
@@ -65,23 +71,6 @@ const RAY_DIRECTIONS: [[f64; 3]; 6] = [
     [0.9013, -0.1317, -0.4128],
     [-0.0721, 0.9641, -0.2557],
 ];
-
-/// Barycentric tolerance: a hit closer than this to an edge of a triangle (in barycentric units)
-/// may be counted by both neighbouring triangles, or by neither, so the ray is retried.
-const EDGE_EPS: f64 = 1e-9;
-
-/// Relative length tolerance (times the model's size) for "the point lies on a face".
-const SURFACE_EPS: f64 = 1e-6;
-
-/// Outcome of one ray against one triangle.
-enum RayHit {
-    Miss,
-    Cross,
-    /// Too close to an edge, or the ray runs in the triangle's plane: the parity is unreliable.
-    Ambiguous,
-    /// The ray's origin lies on the triangle.
-    OnSurface,
-}
 
 /// Whether `p` is inside the closed mesh, by the parity of crossings of a ray from `p` (the
 /// manual's "ispucavanje polupravca"): an odd count means inside. Works for concave bodies; the
@@ -111,6 +100,11 @@ fn ray_cast_parity(
     p: Vec3,
     dirs: &[DVec3],
 ) -> Result<bool, GeometryError> {
+    // BEGIN SOLUTION
+    // task: ray casting: count the crossings of a half-line from p with the triangles, odd means inside, and retry a direction that hits an edge (lab 4, question 8)
+    // starter: missing!();
+    // starter: let _ = (positions, indices, p, dirs);
+    // starter: Ok(false)
     let tris: Vec<[DVec3; 3]> = triangles(positions, indices)?
         .map(|(_, corners)| corners.map(|v| v.as_dvec3()))
         .collect();
@@ -120,7 +114,11 @@ fn ray_cast_parity(
     if tris.is_empty() {
         return Ok(false);
     }
-    let size = f64::from(Aabb::from_points(positions)?.extent().max_element());
+    let size = f64::from(
+        irg_core::geometry::Aabb::from_points(positions)?
+            .extent()
+            .max_element(),
+    );
     let eps_len = SURFACE_EPS * size.max(f64::MIN_POSITIVE);
     let origin = p.as_dvec3();
     let mut crossings = 0usize;
@@ -143,6 +141,51 @@ fn ray_cast_parity(
         }
     }
     Ok(crossings % 2 == 1)
+    // END SOLUTION
+}
+
+/// Where a ray meets a triangle: Möller–Trumbore, front face or back.
+///
+/// Returns the distance `t` along `dir` (in units of `dir`'s length, so with `dir = b - a` the
+/// segment from `a` to `b` is `0 < t < 1`) and the barycentric coordinates `(t1, t2, t3)` of the
+/// hit with respect to the vertices `[a, b, c]`; `None` when the ray misses, runs parallel to the
+/// triangle's plane, or the triangle lies behind the origin (`t <= 0`).
+///
+/// Given, not a task: the later labs' tests use it as the reference for what a pixel's ray shows
+/// (lab 8's shading, lab 10's shadows). Lab 4's own ray casting needs more than hit or miss, namely
+/// which hits the parity cannot trust, and decides them in f64.
+pub fn ray_triangle(origin: Vec3, dir: Vec3, [a, b, c]: [Vec3; 3]) -> Option<(f32, Vec3)> {
+    let (e1, e2) = (b - a, c - a);
+    let p = dir.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-12 {
+        return None;
+    }
+    let s = origin - a;
+    let u = s.dot(p) / det;
+    let q = s.cross(e1);
+    let v = dir.dot(q) / det;
+    let t = e2.dot(q) / det;
+    (u >= 0.0 && v >= 0.0 && u + v <= 1.0 && t > 0.0).then_some((t, Vec3::new(1.0 - u - v, u, v)))
+}
+
+// BEGIN SOLUTION
+// task: one ray against one triangle for ray casting, in f64 (lab 4, question 8)
+/// Barycentric tolerance: a hit closer than this to an edge of a triangle (in barycentric units)
+/// may be counted by both neighbouring triangles, or by neither, so the ray is retried.
+const EDGE_EPS: f64 = 1e-9;
+
+/// Relative length tolerance (times the model's size) for "the point lies on a face".
+const SURFACE_EPS: f64 = 1e-6;
+
+/// Outcome of one ray against one triangle.
+enum RayHit {
+    Miss,
+    Cross,
+    /// Too close to an edge, or the ray runs in the triangle's plane: the parity is unreliable.
+    Ambiguous,
+    /// The ray's origin lies on the triangle.
+    OnSurface,
 }
 
 /// One ray against one triangle, in f64 so that edge decisions are made far below f32's noise.
@@ -181,7 +224,7 @@ fn cast(origin: DVec3, dir: DVec3, [a, b, c]: &[DVec3; 3], eps_len: f64) -> RayH
 
 /// Smallest barycentric coordinate of `q`, a point in the plane of the non-degenerate triangle
 /// `tri`: negative outside the triangle, zero on its border. This is the in-plane (2D) form in
-/// f64; [`crate::math::barycentric`] solves the refresher's 3x3 system for arbitrary points.
+/// f64; `primjer_glm::barycentric` solves the refresher's 3x3 system for arbitrary points.
 fn min_barycentric(q: DVec3, [a, b, c]: [DVec3; 3]) -> f64 {
     let (e1, e2, w) = (b - a, c - a, q - a);
     let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
@@ -191,11 +234,12 @@ fn min_barycentric(q: DVec3, [a, b, c]: [DVec3; 3]) -> f64 {
     let gamma = (d11 * dw2 - d12 * dw1) / den;
     (1.0 - beta - gamma).min(beta).min(gamma)
 }
+// END SOLUTION
 
 #[cfg(test)]
 mod tests {
-    use super::super::test_meshes::cube;
     use super::*;
+    use irg_core::testing::kocka as cube;
 
     #[test]
     fn cube_points_inside_surface_outside() {
@@ -281,7 +325,7 @@ mod tests {
         // Sanity of the test mesh: every face normal points away from the solid.
         for t in i.chunks(3) {
             let [a, b, c] = [0, 1, 2].map(|k| p[t[k] as usize]);
-            let probe = (a + b + c) / 3.0 + super::super::face_normal(a, b, c) * 0.01;
+            let probe = (a + b + c) / 3.0 + irg_core::geometry::face_normal(a, b, c) * 0.01;
             assert!(!point_in_mesh_ray_cast(&p, &i, probe).unwrap(), "{t:?}");
         }
         let inside = [
@@ -325,6 +369,25 @@ mod tests {
         let dirs = [DVec3::X, DVec3::from_array(RAY_DIRECTIONS[0]).normalize()];
         assert!(ray_cast_parity(&p, &i, Vec3::ZERO, &dirs).unwrap());
         assert!(!ray_cast_parity(&p, &i, Vec3::new(-3.0, 0.0, 0.0), &dirs).unwrap());
+    }
+
+    #[test]
+    fn ray_triangle_gives_distance_and_barycentric_coordinates() {
+        let tri = [Vec3::ZERO, Vec3::X, Vec3::Y];
+        let (t, b) = ray_triangle(Vec3::new(0.25, 0.5, 2.0), -Vec3::Z, tri).unwrap();
+        assert!((t - 2.0).abs() < 1e-6);
+        assert!((b - Vec3::new(0.25, 0.25, 0.5)).length() < 1e-6, "{b}");
+        // From behind (back face) too, but not when the triangle lies behind the origin.
+        assert!(ray_triangle(Vec3::new(0.25, 0.5, -2.0), Vec3::Z, tri).is_some());
+        assert_eq!(ray_triangle(Vec3::new(0.25, 0.5, 2.0), Vec3::Z, tri), None);
+        assert_eq!(
+            ray_triangle(Vec3::new(0.75, 0.75, 2.0), -Vec3::Z, tri),
+            None
+        );
+        assert_eq!(ray_triangle(Vec3::new(0.2, 0.2, 1.0), Vec3::X, tri), None);
+        // The distance is in units of the direction's length.
+        let (t, _) = ray_triangle(Vec3::new(0.25, 0.25, 2.0), Vec3::NEG_Z * 4.0, tri).unwrap();
+        assert!((t - 0.5).abs() < 1e-6);
     }
 
     #[test]

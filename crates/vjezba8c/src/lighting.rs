@@ -1,12 +1,14 @@
 //! The Phong lighting model of lab 8 on the CPU, and the switches every shading method shares.
 //!
 //! The shaders of vjezba8a/b/c evaluate the same model in GLSL ([`LightingOptions::apply`] sets
-//! their uniforms); this file is the reference the tests compare the read-back pixels with.
+//! their uniforms); this file is the reference the tests ([`crate::checks`]) compare the read-back
+//! pixels with. What the student writes is the GLSL (`shaders/vjezba8c/lighting.glsl` and each
+//! method's shaders), so nothing here is a solution region: like every acceptance test, the
+//! reference states what the pixels must be.
 
-use glam::Vec3;
-
-use super::material::{Light, LightUniforms, Material};
-use crate::gl::Shader;
+use irg_core::gl::Shader;
+use irg_core::glam::Vec3;
+use irg_core::scene::{Light, LightUniforms, Material};
 
 /// The three terms of the Phong model for one light, per colour channel.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -288,7 +290,7 @@ impl<const N: usize> LightArrayUniforms<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::Transform;
+    use irg_core::scene::Transform;
 
     fn light() -> Light {
         Light {

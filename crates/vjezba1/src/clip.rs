@@ -1,6 +1,8 @@
-//! Clipping to a rectangular sub-region ("odsijecanje", lab 1).
+//! Clipping to a rectangular sub-region ("odsijecanje", lab 1): the rectangle, the lab's
+//! centred half-size sub-region, the per-fragment test the line algorithms discard with, and
+//! Cohen-Sutherland clipping of a segment's endpoints (extra task, book 8.8).
 
-use glam::{DVec2, IVec2};
+use irg_core::glam::IVec2;
 
 /// An axis-aligned rectangle of fragments, both corners inclusive. Empty when `xmin > xmax` or
 /// `ymin > ymax`; an empty rectangle contains nothing and clips everything away.
@@ -15,17 +17,6 @@ pub struct ClipRect {
     /// Top row inside.
     pub ymax: i32,
 }
-
-/// Cohen-Sutherland outcode bits (book 8.8): on which sides of the rectangle a point lies.
-const LEFT: u8 = 1;
-const RIGHT: u8 = 2;
-const BOTTOM: u8 = 4;
-const TOP: u8 = 8;
-
-/// In exact arithmetic an endpoint moves onto each of the four sides at most once; float rounding
-/// can land a hair outside a side and repeat that side's move, so twice that for both endpoints
-/// is a bound that is never reached in practice and only keeps the loop finite.
-const MAX_CLIP_STEPS: usize = 16;
 
 impl ClipRect {
     /// The rectangle from `(xmin, ymin)` to `(xmax, ymax)`, inclusive.
@@ -45,13 +36,19 @@ impl ClipRect {
 
     /// The lab 1 sub-region: half the raster's width and half its height, centred in it.
     pub fn centred_half(width: u32, height: u32) -> ClipRect {
+        // BEGIN SOLUTION
+        // task: the sub-region of half the window's width and height, centred in it (lab 1, 1.2)
+        // starter: missing!();
+        // starter: ClipRect::from_size(width, height)
         let (x0, y0) = (width / 4, height / 4);
+        let to_i32 = |v: u32| i32::try_from(v).unwrap_or(i32::MAX);
         ClipRect::new(
             to_i32(x0),
             to_i32(y0),
             last_index(width / 2, x0),
             last_index(height / 2, y0),
         )
+        // END SOLUTION
     }
 
     /// True when the rectangle holds no fragment.
@@ -88,6 +85,11 @@ impl ClipRect {
     /// half a fragment; and a segment that only grazes a corner fragment may be rejected here while
     /// per-fragment discarding keeps that fragment.
     pub fn cohen_sutherland(&self, p0: IVec2, p1: IVec2) -> Option<(IVec2, IVec2)> {
+        // BEGIN SOLUTION
+        // task: Cohen-Sutherland clipping of a segment to the rectangle (lab 1 extra task, book 8.8)
+        // starter: missing!();
+        // starter: let _ = (p0, p1);
+        // starter: None
         if self.is_empty() {
             return None;
         }
@@ -110,8 +112,26 @@ impl ClipRect {
             }
         }
         None
+        // END SOLUTION
     }
+}
 
+// BEGIN SOLUTION
+// task: Cohen-Sutherland clipping of a segment to the rectangle (lab 1 extra task, book 8.8)
+use irg_core::glam::DVec2;
+
+/// Cohen-Sutherland outcode bits (book 8.8): on which sides of the rectangle a point lies.
+const LEFT: u8 = 1;
+const RIGHT: u8 = 2;
+const BOTTOM: u8 = 4;
+const TOP: u8 = 8;
+
+/// In exact arithmetic an endpoint moves onto each of the four sides at most once; float rounding
+/// can land a hair outside a side and repeat that side's move, so twice that for both endpoints
+/// is a bound that is never reached in practice and only keeps the loop finite.
+const MAX_CLIP_STEPS: usize = 16;
+
+impl ClipRect {
     fn outcode(&self, p: DVec2) -> u8 {
         let mut code = 0;
         if p.x < f64::from(self.xmin) {
@@ -153,10 +173,7 @@ impl ClipRect {
 fn round(p: DVec2) -> IVec2 {
     IVec2::new(p.x.round() as i32, p.y.round() as i32)
 }
-
-fn to_i32(v: u32) -> i32 {
-    i32::try_from(v).unwrap_or(i32::MAX)
-}
+// END SOLUTION
 
 /// The last index of `len` fragments starting at `start` (`start - 1` when `len` is 0).
 fn last_index(len: u32, start: u32) -> i32 {
@@ -167,8 +184,18 @@ fn last_index(len: u32, start: u32) -> i32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::raster::distance_to_segment;
+    use irg_core::glam::DVec2;
     use proptest::prelude::*;
+
+    /// Distance from `p` to the segment `a`-`b`: to the nearer end where the foot of the
+    /// perpendicular falls outside the segment (or the segment is a point), else to the foot.
+    fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+        if a == b {
+            return p.distance(a);
+        }
+        let t = ((p - a).dot(b - a) / a.distance_squared(b)).clamp(0.0, 1.0);
+        p.distance(a.lerp(b, t))
+    }
 
     #[test]
     fn contains_is_inclusive() {
@@ -235,7 +262,7 @@ mod tests {
                 prop_assert!(r.contains(a.x, a.y) && r.contains(b.x, b.y));
                 // Rounding moves an endpoint by at most half a fragment per axis.
                 for e in [a, b] {
-                    let d = distance_to_segment(e.as_vec2(), p0.as_vec2(), p1.as_vec2());
+                    let d = distance_to_segment(e.as_dvec2(), p0.as_dvec2(), p1.as_dvec2());
                     prop_assert!(d <= 0.7072, "{e} is {d} away from the segment");
                 }
             }

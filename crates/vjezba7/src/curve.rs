@@ -3,19 +3,22 @@
 //! the points, the kind, the colour or the number of samples change.
 //!
 //! The CPU side ([`bezier_control`], [`ArcLength`]) needs no GL, so it is tested on its own; the
-//! curve maths itself is in [`crate::geometry`] (formulas 7.7, 7.8 and 7.17 of the book).
+//! curve maths itself is in [`crate::bezier`] (formulas 7.7, 7.8 and 7.17 of the book), the GL
+//! buffers are the template's [`Lines`]. [`ArcLength`] is not a task of the manual: it makes the
+//! flight's speed constant.
 
 use std::fmt;
 use std::rc::Rc;
 
-use glam::Vec3;
+use irg_core::gl::GlError;
+use irg_core::glam::Vec3;
+use irg_core::glow;
+use irg_core::scene::Lines;
 
-use super::lines::Lines;
-use crate::geometry::{
+use crate::bezier::{
     bezier_bernstein, bezier_tangent, interpolating_control_n, interpolating_cubic_control,
-    sample_uniform, GeometryError,
+    sample_uniform, BezierError,
 };
-use crate::gl::GlError;
 
 /// Which Bezier curve a [`Curve`] builds from its points.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -81,11 +84,11 @@ pub enum CurveError {
     },
     /// NaN or infinite points, or a singular interpolation system.
     #[error("the {kind}: {source}")]
-    Geometry {
+    Bezier {
         /// The curve.
         kind: CurveKind,
         /// What the maths reported.
-        source: GeometryError,
+        source: BezierError,
     },
     /// GL refused to create the curve's buffers.
     #[error(transparent)]
@@ -107,9 +110,9 @@ pub fn bezier_control(kind: CurveKind, points: &[Vec3]) -> Result<Vec<Vec3>, Cur
             found: used.len(),
         });
     }
-    let geometry = |source| CurveError::Geometry { kind, source };
+    let bezier = |source| CurveError::Bezier { kind, source };
     if !used.iter().all(|p| p.is_finite()) {
-        return Err(geometry(GeometryError::NonFinite));
+        return Err(bezier(BezierError::NonFinite));
     }
     // Relative to the size of the coordinates, so float noise of a camera that did not move counts
     // as "the same point" anywhere in the scene.
@@ -126,15 +129,15 @@ pub fn bezier_control(kind: CurveKind, points: &[Vec3]) -> Result<Vec<Vec3>, Cur
             let four = [used[0], used[1], used[2], used[3]];
             interpolating_cubic_control(four)
                 .map(Vec::from)
-                .map_err(geometry)
+                .map_err(bezier)
         }
         CurveKind::InterpolatingN => {
-            let control = interpolating_control_n(used).map_err(geometry)?;
+            let control = interpolating_control_n(used).map_err(bezier)?;
             // A badly conditioned system may still "solve" into overflow.
             if control.iter().all(|p| p.is_finite()) {
                 Ok(control)
             } else {
-                Err(geometry(GeometryError::NonFinite))
+                Err(bezier(BezierError::NonFinite))
             }
         }
     }
@@ -281,6 +284,9 @@ impl Curve {
 
     /// Recomputes the samples and re-sends them: the one place that uploads.
     fn refresh(&mut self) {
+        // BEGIN SOLUTION
+        // task: Curve, like Mesh: build the control polygon of its kind from the points (bezier_control), sample it at uniform t, keep the arc-length table, and send the vertices to the GPU (7.2)
+        // starter: missing!();
         match bezier_control(self.kind, &self.points) {
             Ok(control) => {
                 self.vertices = sample_uniform(&control, self.samples);
@@ -296,6 +302,7 @@ impl Curve {
             }
         }
         self.lines.set(&self.vertices, &[self.color]);
+        // END SOLUTION
     }
 
     /// `Ok` when the curve has something to draw, else why not.
@@ -380,14 +387,7 @@ impl Curve {
 mod tests {
     use super::*;
 
-    fn four() -> Vec<Vec3> {
-        vec![
-            Vec3::ZERO,
-            Vec3::new(1.0, 2.0, 0.0),
-            Vec3::new(3.0, 2.0, 1.0),
-            Vec3::new(4.0, 0.0, -1.0),
-        ]
-    }
+    use crate::bezier::tests::square as four;
 
     #[test]
     fn control_of_each_kind() {
@@ -457,9 +457,9 @@ mod tests {
             let e = bezier_control(kind, &nan).unwrap_err();
             assert_eq!(
                 e,
-                CurveError::Geometry {
+                CurveError::Bezier {
                     kind,
-                    source: GeometryError::NonFinite
+                    source: BezierError::NonFinite
                 }
             );
         }
@@ -475,8 +475,8 @@ mod tests {
         assert!(
             matches!(
                 e,
-                CurveError::Geometry {
-                    source: GeometryError::Math(_),
+                CurveError::Bezier {
+                    source: BezierError::Solve(_),
                     ..
                 }
             ),

@@ -1,0 +1,768 @@
+//! The course's labs as the manual states them: what each asks, its extra tasks with the manual's
+//! points, and the crate that holds it. The student starter's README is written from this table.
+
+/// One program of the course.
+pub struct Lab {
+    /// The crate (and binary, and `shaders/` folder) name.
+    pub name: &'static str,
+    /// The manual's chapter, in Croatian as the manual has it.
+    pub chapter: &'static str,
+    /// What the program must do, in a sentence or two.
+    pub asks: &'static str,
+    /// The required tasks, then the optional extra tasks ("Dodatni napredniji zadaci za vježbu").
+    pub tasks: &'static [Task],
+    /// The most the extras of this lab count for, in tenths of a point, where the manual caps them.
+    pub extras_max_tenths: Option<u32>,
+}
+
+/// One task of a lab.
+pub struct Task {
+    pub what: &'static str,
+    /// An extra task's points in tenths ("0.3 boda" is 3); `None` for a required task.
+    pub tenths: Option<u32>,
+    /// The acceptance tests that check it, as libtest names them (`module::test` inside their
+    /// test binary).
+    pub tests: &'static [&'static str],
+}
+
+const fn required(what: &'static str, tests: &'static [&'static str]) -> Task {
+    Task {
+        what,
+        tenths: None,
+        tests,
+    }
+}
+
+const fn extra(tenths: u32, what: &'static str, tests: &'static [&'static str]) -> Task {
+    Task {
+        what,
+        tenths: Some(tenths),
+        tests,
+    }
+}
+
+/// The sixteen programs, in the order of the manual.
+pub const LABS: &[Lab] = &[
+    Lab {
+        name: "primjer-glm",
+        chapter: "Osnovne matematičke operacije u računalnoj grafici (Zadatak)",
+        asks: "Solve the system x + y + z = 6, -x - 2y + z = -2, 2x + y + 3z = 13 and compute the \
+               barycentric coordinates of T(6, -6, 13) in the triangle A(1, -1, 2), B(1, -2, 1), \
+               C(1, 1, 3).",
+        tasks: &[
+            required(
+                "system (14) solved by the inverse matrix",
+                &[
+                    "solve::tests::manual_linear_system_by_inverse",
+                    "tests::the_manual_system_has_solution_1_2_3",
+                ],
+            ),
+            required(
+                "barycentric coordinates of T",
+                &[
+                    "solve::tests::manual_barycentric_task",
+                    "tests::the_manual_point_has_coordinates_9_minus2_minus1",
+                ],
+            ),
+        ],
+        extras_max_tenths: None,
+    },
+    Lab {
+        name: "primjer-opengl",
+        chapter: "Laboratorijska vježba 5, 5.2 Priprema",
+        asks: "Tile the window with the examples' viewports as figure 5.1 shows, every viewport \
+               with the same aspect ratio.",
+        tasks: &[
+            required(
+                "square viewports tiling the window (figure 5.1)",
+                &[
+                    "tests::tiling_is_square_and_largest_for_the_window",
+                    "key_t_tiles_with_square_viewports",
+                ],
+            ),
+        ],
+        extras_max_tenths: None,
+    },
+    Lab {
+        name: "primjer-assimp",
+        chapter: "Laboratorijska vježba 4 (primjerASSIMP)",
+        asks: "Nothing to write: read how assimp's import is printed; labs 4, 8 and 9 load models \
+               the same way.",
+        tasks: &[],
+        extras_max_tenths: None,
+    },
+    Lab {
+        name: "vjezba1",
+        chapter: "Laboratorijska vježba 1: Crtanje linija na rasterskim prikaznim jedinicama (1.2)",
+        asks: "Lines entered with the mouse (two clicks each) drawn in blue with Bresenham's \
+               algorithm; the right button toggles clipping to the centred half-size window, \
+               whose border is drawn in green.",
+        tasks: &[
+            required(
+                "segments from two clicks, drawn in blue with Bresenham's algorithm",
+                &[
+                    "clicks_light_exactly_the_bresenham_fragments_in_blue",
+                    "line::tests::float_line_in_all_eight_octants_and_axes",
+                ],
+            ),
+            required(
+                "clipping to the centred half window with its green border, toggled by the right button",
+                &[
+                    "clipping_draws_the_green_border_and_nothing_blue_outside",
+                    "clip::tests::sizes_and_centred_half",
+                ],
+            ),
+            extra(
+                2,
+                "line colour by the distance between its end points",
+                &[
+                    "line::tests::length_colours",
+                ],
+            ),
+            extra(
+                3,
+                "Bresenham with integer variables only",
+                &[
+                    "line::tests::integer_line_in_all_eight_octants_and_axes",
+                    "integer_bresenham_lights_the_same_fragments",
+                    "key_i_switches_to_the_integer_bresenham",
+                ],
+            ),
+            extra(
+                5,
+                "antialiased lines",
+                &[
+                    "line::tests::wu_splits_coverage_between_two_fragments",
+                    "antialiasing_blends_each_column_by_the_distance_to_the_ideal_line",
+                ],
+            ),
+            extra(
+                10,
+                "Cohen-Sutherland clipping (book, 8.8)",
+                &[
+                    "clip::tests::cohen_sutherland_known_cases",
+                    "key_c_clips_the_endpoints_with_cohen_sutherland",
+                ],
+            ),
+        ],
+        extras_max_tenths: Some(10),
+    },
+    Lab {
+        name: "vjezba2",
+        chapter: "Laboratorijska vježba 2: Crtanje i popunjavanje poligona (2.2)",
+        asks:
+            "A polygon entered with the mouse, edges drawn with lab 1's Bresenham, a warning when \
+               a new vertex would make it concave; the right button fills it (the convex fill), \
+               then classifies clicked points: red outside, green inside or on the edge (book, \
+               4.2.3).",
+        tasks: &[
+            required(
+                "vertices from clicks, edges with lab 1's Bresenham, a warning for a concave vertex",
+                &[
+                    "edges_are_drawn_with_bresenham_while_defining",
+                    "a_concave_vertex_is_refused_with_a_warning_unless_allowed",
+                    "polygon::tests::adding_vertices_one_by_one",
+                ],
+            ),
+            required(
+                "the convex fill after the right button",
+                &[
+                    "polygon::tests::fill_of_a_triangle_both_orders",
+                    "right_click_fills_then_tests_points_red_and_green",
+                ],
+            ),
+            required(
+                "points classified red outside, green inside or on the edge (book, 4.2.3)",
+                &[
+                    "polygon::tests::point_classification_for_both_orders",
+                    "right_click_fills_then_tests_points_red_and_green",
+                ],
+            ),
+            extra(
+                2,
+                "print the interior angle of the last three vertices",
+                &[
+                    "polygon::tests::interior_angles",
+                    "key_u_prints_the_interior_angle_of_the_last_three_vertices",
+                ],
+            ),
+            extra(
+                3,
+                "colour the interior by the distance to the nearest vertex",
+                &[
+                    "polygon::tests::distances_to_the_nearest_vertex",
+                    "key_v_colours_the_interior_by_the_distance_to_the_nearest_vertex",
+                ],
+            ),
+            extra(
+                5,
+                "colour the whole raster by the distance to the nearest edge",
+                &[
+                    "polygon::tests::distances_to_the_nearest_edge",
+                    "key_e_colours_every_fragment_by_the_distance_to_the_nearest_edge",
+                ],
+            ),
+        ],
+        extras_max_tenths: Some(5),
+    },
+    Lab {
+        name: "vjezba3",
+        chapter: "Laboratorijska vježba 3: Prvi program u OpenGL-u (3.2)",
+        asks: "Filled triangles entered with the mouse (each click after the third adds one), in \
+               the current colour shown in a corner square (r/g/b and +/-), drawn indexed with \
+               glDrawElements and no duplicated vertex data.",
+        tasks: &[
+            required(
+                "triangles from clicks (each click after the third adds one), drawn indexed with glDrawElements",
+                &[
+                    "five_clicks_give_three_triangles_in_the_chosen_colours",
+                    "buffers_hold_one_vertex_per_click_and_exactly_the_expected_indices",
+                    "drawing::tests::every_click_after_the_second_closes_a_triangle",
+                ],
+            ),
+            required(
+                "the current colour in a corner square, changed with r/g/b and +/-",
+                &[
+                    "corner_square_shows_the_current_colour_at_once",
+                    "picker::tests::plus_and_minus_change_the_selected_component_within_0_1",
+                ],
+            ),
+            extra(
+                3,
+                "thick black lines through the points with GL_LINE_STRIP",
+                &[
+                    "thick_black_lines_join_the_points_in_order",
+                    "thick_lines_are_line_width_pixels_wide",
+                ],
+            ),
+            extra(
+                5,
+                "a rubber-band triangle to the cursor, updated with glBufferSubData",
+                &[
+                    "rubber_band_follows_the_pointer_with_buffer_sub_data",
+                ],
+            ),
+            extra(
+                3,
+                "GL_TRIANGLE_STRIP with glDrawElements and with glDrawArrays",
+                &[
+                    "strip_modes_draw_the_same_triangles",
+                ],
+            ),
+            extra(
+                5,
+                "colours animated by time in the vertex shader and by gl_FragCoord",
+                &[
+                    "key_t_cycles_vertex_colours_by_the_time",
+                    "key_f_colours_by_the_window_position",
+                ],
+            ),
+        ],
+        extras_max_tenths: Some(10),
+    },
+    Lab {
+        name: "vjezba4",
+        chapter: "Laboratorijska vježba 4: 3D tijela (4.3)",
+        asks: "Load a model with assimp, normalise it into the 2x2x2 cube at the origin with \
+               translation and scaling matrices, draw it as a wireframe; classify points against \
+               the body with the planes of its faces.",
+        tasks: &[
+            required(
+                "the normalised model as a wireframe",
+                &[
+                    "wireframe_lies_in_the_projected_square_and_spans_it",
+                    "keys_m_and_shift_m_show_each_model_normalised",
+                ],
+            ),
+            required(
+                "points classified against the body with the planes of its faces",
+                &[
+                    "plane_test_verdicts_for_the_cube",
+                    "body::tests::cube_points_inside_surface_outside",
+                    "plane::tests::all_three_points_satisfy_the_equation",
+                ],
+            ),
+        ],
+        extras_max_tenths: None,
+    },
+    Lab {
+        name: "vjezba5a",
+        chapter: "Laboratorijska vježba 5: Matrice modela, pogleda i projekcije (5.2.1, 5.2.3)",
+        asks: "Two instances of a normalised model with model, view and projection matrices made \
+               by glam, each sent to the shaders as a uniform; mouse and w/s/a/d/e/q move the \
+               camera.",
+        tasks: &[
+            required(
+                "two instances with their model matrices, the view by lookAt and the projection by frustum (5.2.1)",
+                &[
+                    "default_view_is_figure_5_2c",
+                    "key_r_draws_the_manuals_figure_5_2c_in_a_square",
+                ],
+            ),
+            required(
+                "the mouse and w/s/a/d/e/q move the camera (5.2.3)",
+                &[
+                    "each_key_moves_along_the_manuals_local_axis",
+                    "keys_move_and_the_mouse_turns_frame_rate_independently",
+                ],
+            ),
+            extra(
+                3,
+                "the axes of the global coordinate system",
+                &[
+                    "key_x_draws_the_global_axes_in_their_colours",
+                ],
+            ),
+            extra(
+                5,
+                "the local axes of every object",
+                &[
+                    "key_l_draws_each_objects_local_axes",
+                ],
+            ),
+            extra(
+                5,
+                "steer any object instead of the camera",
+                &[
+                    "key_1_steers_object_1_and_key_0_the_camera",
+                    "objects_can_be_steered_and_the_camera_reset",
+                ],
+            ),
+        ],
+        extras_max_tenths: None,
+    },
+    Lab {
+        name: "vjezba5b",
+        chapter: "Laboratorijska vježba 5: Matrice modela, pogleda i projekcije (5.2.2)",
+        asks: "Lab 5a's program with every model, view and projection matrix built by your own \
+               functions (translate3d, rotate3d, scale3d, look_at, frustum).",
+        tasks: &[
+            required(
+                "the model matrices by your own translate3d, scale3d and rotate3d (5.2.2, first step)",
+                &[
+                    "translate_equals_glam",
+                    "scale_equals_glam",
+                    "rotate_equals_glam",
+                    "own_matrices_equal_glams",
+                ],
+            ),
+            required(
+                "the view matrix by your own look_at (5.2.2)",
+                &[
+                    "view_matrix_matches_the_lab5_table",
+                    "look_at_equals_glam",
+                ],
+            ),
+            required(
+                "the projection by your own frustum (5.2.2, second step)",
+                &[
+                    "projection_matches_the_lab5_table",
+                    "symmetric_frustum_equals_glam_perspective",
+                ],
+            ),
+        ],
+        extras_max_tenths: None,
+    },
+    Lab {
+        name: "vjezba6",
+        chapter: "Laboratorijska vježba 6: Uklanjanje skrivenih poligona (6.3)",
+        asks: "Two wireframe bodies without their back faces, removed in geometry shaders: one in \
+               scene space, the other in projection space.",
+        tasks: &[
+            required(
+                "back faces removed in scene space in a geometry shader (6.3)",
+                &[
+                    "gpu_front_faces_equal_the_cpus_for_both_algorithms",
+                    "culling::tests::cube_seen_from_a_corner",
+                    "golden_images",
+                ],
+            ),
+            required(
+                "back faces removed in projection space in a geometry shader (6.3)",
+                &[
+                    "gpu_front_faces_equal_the_cpus_for_both_algorithms",
+                    "culling_is_right_for_faces_crossing_the_eye_plane_or_behind_the_eye",
+                ],
+            ),
+        ],
+        extras_max_tenths: None,
+    },
+    Lab {
+        name: "vjezba7",
+        chapter: "Laboratorijska vježba 7: Bezierova krivulja (7.2)",
+        asks: "Control points added at the camera's position; draw the control polygon, the \
+               approximating Bezier curve (Bernstein polynomials) and the interpolating curve \
+               through the last four points; space animates the camera along the latter.",
+        tasks: &[
+            required(
+                "the control polygon and the approximating Bezier curve by Bernstein polynomials (7.7, 7.8)",
+                &[
+                    "bezier::tests::bernstein_equals_de_casteljau",
+                    "scripted_points_draw_polygon_and_both_curves",
+                    "curves_are_drawn_where_the_cpu_projects_them",
+                ],
+            ),
+            required(
+                "the interpolating curve through the last four points (7.17)",
+                &[
+                    "bezier::tests::interpolating_cubic_passes_through_its_points",
+                    "scripted_points_draw_polygon_and_both_curves",
+                ],
+            ),
+            required(
+                "the camera flies along the interpolating curve (space)",
+                &[
+                    "flight_follows_the_curve_at_constant_speed",
+                ],
+            ),
+            extra(
+                5,
+                "the camera looks along the curve's tangent",
+                &[
+                    "bezier::tests::tangent_matches_finite_differences_and_end_edges",
+                    "flight_looks_along_the_tangent_or_slerps_the_stored_orientations",
+                ],
+            ),
+            extra(
+                5,
+                "the camera's orientation interpolated with SLERP",
+                &[
+                    "slerp_interpolates_the_stored_orientations_piece_by_piece",
+                ],
+            ),
+            extra(
+                10,
+                "the Bezier curve made in a geometry shader",
+                &[
+                    "geometry_shader_draws_the_same_cubics",
+                ],
+            ),
+            extra(
+                10,
+                "an interpolating curve through any number of points",
+                &[
+                    "bezier::tests::n_point_curve_passes_through_every_point",
+                    "n_point_curve_passes_through_every_point",
+                ],
+            ),
+        ],
+        extras_max_tenths: None,
+    },
+    Lab {
+        name: "vjezba8a",
+        chapter: "Laboratorijska vježba 8: Sjenčanje (8.2.1, konstantno)",
+        asks: "Flat shading: the geometry shader computes the Phong intensity at each triangle's \
+               centre from its normal.",
+        tasks: &[
+            required(
+                "constant shading: Phong's model at each triangle's centre in the geometry shader (8.2.1)",
+                &[
+                    "geometry_shader_equals_the_cpu_model_at_each_triangles_centre",
+                    "one_colour_per_triangle",
+                ],
+            ),
+            required(
+                "the z-buffer",
+                &[
+                    "key_z_nearest_quad_with_the_z_buffer_last_drawn_without",
+                ],
+            ),
+        ],
+        extras_max_tenths: None,
+    },
+    Lab {
+        name: "vjezba8b",
+        chapter: "Laboratorijska vježba 8: Sjenčanje (8.2.2, Gouraudovo)",
+        asks: "Gouraud shading: the vertex shader computes Phong's model with vertex normals, the \
+               fragment shader passes the interpolated intensity on.",
+        tasks: &[
+            required(
+                "Gouraud shading: Phong's model per vertex in the vertex shader (8.2.2)",
+                &[
+                    "vertex_shader_equals_the_cpu_model_interpolated",
+                    "gouraud_colours_vary_inside_triangles",
+                ],
+            ),
+            required(
+                "the z-buffer",
+                &[
+                    "key_z_nearest_quad_with_the_z_buffer_last_drawn_without",
+                ],
+            ),
+        ],
+        extras_max_tenths: None,
+    },
+    Lab {
+        name: "vjezba8c",
+        chapter: "Laboratorijska vježba 8: Sjenčanje (8.2.3, Phongovo)",
+        asks: "Phong shading: interpolated normals and the lighting model per fragment, with the \
+               material and light read through assimp.",
+        tasks: &[
+            required(
+                "Phong shading: Phong's model per fragment with interpolated normals (8.2.3)",
+                &[
+                    "glsl_equals_the_cpu_model_for_every_option",
+                    "back_lit_surface_gets_only_ambient_light",
+                    "phong_shading_varies_inside_triangles",
+                ],
+            ),
+            required(
+                "the z-buffer",
+                &[
+                    "key_z_nearest_quad_with_the_z_buffer_last_drawn_without",
+                    "z_buffer_off_shows_the_chapters_errors",
+                ],
+            ),
+            extra(
+                5,
+                "another shading method, e.g. the cartoon shading of figure 8.7",
+                &[
+                    "glsl_equals_the_cpu_model_for_every_option",
+                    "golden_extras_three_lights_toon_and_rough",
+                ],
+            ),
+            extra(
+                5,
+                "more material parameters, e.g. roughness",
+                &[
+                    "glsl_equals_the_cpu_model_for_every_option",
+                    "golden_extras_three_lights_toon_and_rough",
+                ],
+            ),
+            extra(
+                10,
+                "several light sources and how their intensities add up",
+                &[
+                    "key_x_maps_sums_above_one_by_clamp_scale_and_reinhard",
+                    "golden_extras_three_lights_toon_and_rough",
+                ],
+            ),
+        ],
+        extras_max_tenths: None,
+    },
+    Lab {
+        name: "vjezba9",
+        chapter: "Laboratorijska vježba 9: Teksture (9.1)",
+        asks: "The diffuse texture of the robot head mapped with its UV coordinates in place of \
+               the material's diffuse colour.",
+        tasks: &[
+            required(
+                "the diffuse texture mapped by the UV coordinates in place of Kd (9.1)",
+                &[
+                    "key_t_takes_kd_from_the_texel_at_uv_and_kd_without_it",
+                    "the_texture_adds_detail_that_flat_phong_lacks",
+                ],
+            ),
+            extra(
+                3,
+                "_Ao.png, the ambient occlusion map",
+                &[
+                    "ao_darkens_only_the_ambient_term_where_the_map_is_dark",
+                ],
+            ),
+            extra(
+                3,
+                "_Glossiness.png, the glossiness map",
+                &[
+                    "glossiness_sets_the_highlight_where_the_map_says",
+                ],
+            ),
+            extra(
+                5,
+                "_Normal.png, the normal map",
+                &[
+                    "the_normal_map_tilts_the_normal_in_the_tangent_frame_mirrored_uvs_too",
+                ],
+            ),
+            extra(
+                7,
+                "_Height.png, the height map",
+                &[
+                    "parallax_shifts_the_texture_by_the_view_direction",
+                ],
+            ),
+        ],
+        extras_max_tenths: None,
+    },
+    Lab {
+        name: "vjezba10",
+        chapter: "Laboratorijska vježba 10: Mape sjene (10.2)",
+        asks: "A scene of more than ten textured objects and one spotlight with shadows: a depth \
+               map rendered from the light, then the scene from the camera, lit only by the \
+               ambient term in shadow.",
+        tasks: &[
+            required(
+                "the depth map from the light, then the scene from the camera, ambient only in shadow (10.2)",
+                &[
+                    "the_floor_behind_an_occluder_is_in_shadow_and_open_floor_is_lit",
+                ],
+            ),
+            required(
+                "one spotlight",
+                &[
+                    "outside_the_cone_is_ambient_only",
+                ],
+            ),
+            extra(
+                10,
+                "remove the shadow mapping artefacts",
+                &[
+                    "acne_without_the_bias_none_with_it_and_less_with_slope_bias_or_culling",
+                    "pcf_softens_the_edges_of_the_hard_shadows_the_rays_predict",
+                ],
+            ),
+            extra(
+                10,
+                "three spotlights in the primary colours with overlapping light",
+                &[
+                    "three_coloured_lights_mix_where_they_overlap",
+                    "each_coloured_light_casts_its_own_shadows",
+                ],
+            ),
+        ],
+        extras_max_tenths: None,
+    },
+];
+
+/// "0.3", "1.0": tenths of a point as the manual writes them.
+fn points(tenths: u32) -> String {
+    format!("{}.{}", tenths / 10, tenths % 10)
+}
+
+/// The section of the teacher's README that starts with the heading `heading`, up to the next
+/// heading of the same level.
+fn section<'a>(readme: &'a str, heading: &str) -> Option<&'a str> {
+    let start = readme.find(&format!("\n{heading}\n"))? + 1;
+    let level = heading.split(' ').next().unwrap_or("##");
+    let rest = &readme[start + heading.len()..];
+    let end = rest
+        .find(&format!("\n{level} "))
+        .map_or(readme.len(), |i| start + heading.len() + i + 1);
+    Some(&readme[start..end])
+}
+
+/// The README of the student workspace. `todos(lab)` lists a stripped lab's TODO lines as
+/// (`path:line`, task).
+pub fn student_readme(
+    teacher_readme: &str,
+    stripped: &[&str],
+    todos: impl Fn(&str) -> Vec<(String, String)>,
+) -> String {
+    let mut out = String::from(
+        "# irglab-rs: your lab workspace\n\n\
+         The lab template of the course *Interaktivna računalna grafika*, in Rust. Each lab is one \
+         crate under `crates/`; you write the parts marked `// TODO(student):` (Rust in the lab's \
+         crate, GLSL in `shaders/<lab>/`). Everything else (the window, the raster, shaders, \
+         textures, model import, the scene classes) is the template in `crates/irg-core`.\n\n\
+         ## Work on a lab\n\n\
+         ```sh\n\
+         cargo run -p vjezba1            # open the lab's window (F1 lists its controls)\n\
+         cargo test -p vjezba1           # the lab's acceptance tests\n\
+         cargo run -p vjezba1 -- --headless --screenshot out.png   # one frame into a picture\n\
+         ```\n\n\
+         Until you write a part, the program still opens and draws what the template draws, and \
+         the terminal says once what is not written yet (`not written yet: ...`). The tests of a \
+         lab fail until its tasks are done; they are the checks your teacher runs. Replace the \
+         lines between a `// TODO(student):` line and its `// END TODO` with your code (the \
+         `irg_core::missing!` call included), and keep the function signatures: the tests call \
+         them.\n\n",
+    );
+    if let Some(prerequisites) = section(teacher_readme, "## Prerequisites") {
+        out.push_str(prerequisites.trim_end());
+        out.push_str("\n\n");
+    }
+    out.push_str("## The labs\n\n");
+    for lab in LABS {
+        out.push_str(&format!(
+            "### `{}`: {}\n\n{}\n\n",
+            lab.name, lab.chapter, lab.asks
+        ));
+        let extras: Vec<(u32, &str)> = lab
+            .tasks
+            .iter()
+            .filter_map(|t| Some((t.tenths?, t.what)))
+            .collect();
+        if !extras.is_empty() {
+            let cap = lab
+                .extras_max_tenths
+                .map(|m| format!(" (together at most {} boda)", points(m)))
+                .unwrap_or_default();
+            out.push_str(&format!("Extra tasks{cap}:\n\n"));
+            for (tenths, what) in extras {
+                out.push_str(&format!("- ({} boda) {what}\n", points(tenths)));
+            }
+            out.push('\n');
+        }
+        if stripped.contains(&lab.name) {
+            let todos = todos(lab.name);
+            if todos.is_empty() {
+                out.push_str("Nothing to write in this crate.\n\n");
+            } else {
+                out.push_str("Where to write:\n\n");
+                for (place, task) in todos {
+                    out.push_str(&format!("- `{place}`: {task}\n"));
+                }
+                out.push('\n');
+            }
+        } else {
+            out.push_str("This lab comes solved: read it, run it, build on it.\n\n");
+        }
+        out.push_str(&format!(
+            "Controls and details: [`crates/{0}/README.md`](crates/{0}/README.md).\n\n",
+            lab.name
+        ));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_lab_crate_is_in_the_table_once() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../crates");
+        let mut crates: Vec<String> = std::fs::read_dir(&root)
+            .expect("crates/")
+            .filter_map(|e| e.ok()?.file_name().into_string().ok())
+            .filter(|n| n != "irg-core")
+            .collect();
+        crates.sort();
+        let mut names: Vec<String> = LABS.iter().map(|l| l.name.to_string()).collect();
+        names.sort();
+        assert_eq!(names, crates);
+    }
+
+    #[test]
+    fn extras_fit_the_manual_caps() {
+        // Lab 1's extras are 0.2 + 0.3 + 0.5 + 1.0 with a cap of 1.0: the cap is below the sum.
+        let lab1 = LABS.iter().find(|l| l.name == "vjezba1").expect("vjezba1");
+        let sum: u32 = lab1.tasks.iter().filter_map(|t| t.tenths).sum();
+        assert_eq!((sum, lab1.extras_max_tenths), (20, Some(10)));
+        assert_eq!(points(3), "0.3");
+        assert_eq!(points(10), "1.0");
+    }
+
+    #[test]
+    fn the_readme_keeps_the_prerequisites_and_lists_todos() {
+        let teacher = "# t\n\nintro\n\n## Prerequisites\n\n- Rust\n\n## Run and test\n\nx\n";
+        let readme = student_readme(teacher, &["vjezba1"], |lab| {
+            if lab == "vjezba1" {
+                vec![(
+                    "crates/vjezba1/src/line.rs:7".into(),
+                    "Bresenham (1.2)".into(),
+                )]
+            } else {
+                Vec::new()
+            }
+        });
+        assert!(
+            readme.contains("## Prerequisites\n\n- Rust\n\n## The labs"),
+            "{readme}"
+        );
+        assert!(!readme.contains("## Run and test"));
+        assert!(readme.contains("- `crates/vjezba1/src/line.rs:7`: Bresenham (1.2)"));
+        assert!(readme.contains("- (0.5 boda) antialiased lines"));
+        assert!(readme.contains("together at most 1.0 boda"));
+    }
+}
