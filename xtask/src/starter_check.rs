@@ -10,7 +10,7 @@ use std::process::{Command, Output};
 
 use anyhow::{bail, Context, Result};
 
-use crate::course::LABS;
+use crate::course::{Lab, LABS};
 
 /// Clicks of both buttons, a drag, keys that switch the labs' extras, motion: enough to reach the
 /// code of every task, short enough for a few frames.
@@ -223,16 +223,7 @@ pub fn run(root: &Path) -> Result<()> {
                 lab.name
             ));
         }
-        for task in lab.tasks.iter().filter(|t| t.tenths.is_none()) {
-            if !task.tests.iter().any(|t| failing.contains(t)) {
-                problems.push(format!(
-                    "{}: no test of the required task \"{}\" fails on the starter (its tests: {})",
-                    lab.name,
-                    task.what,
-                    task.tests.join(", ")
-                ));
-            }
-        }
+        problems.extend(unchecked_tasks(lab, &failing));
     }
     if !problems.is_empty() {
         bail!(
@@ -263,9 +254,53 @@ pub fn run(root: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The required tasks of `lab` none of whose tests is among `failing` (the starter's failures):
+/// a task the starter would hand out as done.
+fn unchecked_tasks(lab: &Lab, failing: &[&str]) -> Vec<String> {
+    lab.tasks
+        .iter()
+        .filter(|task| task.tenths.is_none() && !task.tests.iter().any(|t| failing.contains(t)))
+        .map(|task| {
+            format!(
+                "{}: no test of the required task \"{}\" fails on the starter (its tests: {})",
+                lab.name,
+                task.what,
+                task.tests.join(", ")
+            )
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
-    use super::test_results;
+    use super::*;
+    use crate::course::Task;
+
+    #[test]
+    fn a_required_task_needs_a_failing_test_and_an_extra_does_not() {
+        let lab = Lab {
+            name: "vjezba1",
+            chapter: "",
+            asks: "",
+            tasks: &[
+                Task {
+                    what: "lines",
+                    tenths: None,
+                    tests: &["lines_are_blue", "line::tests::octants"],
+                },
+                Task {
+                    what: "integer lines",
+                    tenths: Some(3),
+                    tests: &["integer"],
+                },
+            ],
+            extras_max_tenths: None,
+        };
+        assert!(unchecked_tasks(&lab, &["line::tests::octants"]).is_empty());
+        let missed = unchecked_tasks(&lab, &["integer", "something_else"]);
+        assert_eq!(missed.len(), 1);
+        assert!(missed[0].contains("required task \"lines\""), "{missed:?}");
+    }
 
     #[test]
     fn libtest_lines_are_read() {
