@@ -1,7 +1,7 @@
 //! irg-core: everything the irglab-rs exercises share.
 //!
 //! Dependencies point one way (see ARCHITECTURE.md): [`input`], [`raster`], [`math`],
-//! [`geometry`] and [`assets`] are pure CPU code; [`gl`] wraps glow; [`scene`] builds on both;
+//! [`geometry`], [`assets`] and [`missing`](mod@missing) are pure CPU code; [`gl`] wraps glow; [`scene`] builds on both;
 //! [`app`] is the runtime that drives an [`Exercise`] in a window or headless. Exercises see this crate and glam, never winit or glutin.
 pub mod app;
 pub mod assets;
