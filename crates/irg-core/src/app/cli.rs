@@ -34,7 +34,7 @@ pub struct Args {
 /// sizes beyond the driver's own limit (typically 16384 or 32768) to it, with a message.
 const MAX_SIZE: u32 = 65535;
 
-/// Parses `WxH` with both sides from 1 to [`MAX_SIZE`].
+/// Parses `WxH` with both sides from 1 to 65535 (`MAX_SIZE`).
 pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s
         .split_once(['x', 'X'])
