@@ -72,24 +72,8 @@ pub fn front_faces(
     eye: Vec3,
     view_proj: Mat4,
 ) -> Result<FrontFaces, GeometryError> {
-    if !indices.chunks_exact(3).remainder().is_empty() {
-        return Err(GeometryError::IndexCount { len: indices.len() });
-    }
-    if let Some((pos, &index)) = indices
-        .iter()
-        .enumerate()
-        .find(|&(_, &i)| i as usize >= positions.len())
-    {
-        return Err(GeometryError::IndexOutOfRange {
-            triangle: pos / 3,
-            index,
-            vertex_count: positions.len(),
-        });
-    }
-    let (scene, projected) = indices
-        .chunks_exact(3)
-        .map(|t| {
-            let [a, b, c] = [0, 1, 2].map(|k| positions[t[k] as usize]);
+    let (scene, projected) = irg_core::geometry::triangles(positions, indices)?
+        .map(|(_, [a, b, c])| {
             let [pa, pb, pc] = [a, b, c].map(|v| view_proj * v.extend(1.0));
             (
                 is_front_facing_scene(a, b, c, eye),
