@@ -198,13 +198,14 @@ impl Exercise for Broken {
 
 #[test]
 fn a_failing_exercise_is_an_error_not_a_panic() {
+    if testing::skip_gl() {
+        return;
+    }
     match HeadlessRun::<Broken>::new(None, None) {
         Err(irg_core::app::StartError::Exercise(e)) => {
             assert!(e.to_string().contains("none.vert"), "{e}")
         }
-        Err(e @ irg_core::app::StartError::NoOpenGl { .. }) => {
-            assert!(std::env::var_os("CI").is_none(), "{e}");
-        }
+        Err(e @ irg_core::app::StartError::NoOpenGl { .. }) => testing::fail_without_gl(&e),
         Err(e) => panic!("the wrong error: {e}"),
         Ok(_) => panic!("must fail"),
     }

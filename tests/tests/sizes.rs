@@ -22,18 +22,16 @@ fn text(output: &Output) -> String {
     )
 }
 
-/// Runs `stamps` and requires success; `None` (after printing why) when headless OpenGL is
-/// missing and `CI` is not set, as `irg_core::testing` skips.
+/// Runs `stamps` and requires success; `None` when `IRG_SKIP_GL=1` skips GL tests, and a
+/// failure with the program's reason when it has no OpenGL, as `irg_core::testing` does.
 fn stamps_ok(window: bool, args: &[&str]) -> Option<Output> {
+    if irg_core::testing::skip_gl() {
+        return None;
+    }
     let output = stamps(window, args);
     let all = text(&output);
     if !window && output.status.code() == Some(1) && all.contains("needs OpenGL 3.3") {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI is set but no headless OpenGL context could be made:\n{all}"
-        );
-        eprintln!("skipped: no headless OpenGL here\n{all}");
-        return None;
+        irg_core::testing::fail_without_gl(&all);
     }
     assert!(
         output.status.success(),

@@ -217,44 +217,98 @@ pub fn run(root: &Path) -> Result<()> {
     let exe = crate::target_dir(root)
         .join("debug")
         .join(format!("primjer-opengl{}", std::env::consts::EXE_SUFFIX));
-    println!("== OpenGL, headless (EGL) ==");
-    gl_check(&exe, &["--headless", "--frames", "1"]);
+    println!("== OpenGL, headless (tests and --headless) ==");
+    let headless = ["--headless", "--frames", "1"];
+    for (path, value) in [("EGL device", "egl"), ("invisible window", "window")] {
+        print!("  {path} ({HEADLESS_ENV}={value}): ");
+        match gl_probe(&exe, &headless, Some(value)) {
+            Ok(line) => println!("{line}"),
+            Err(why) => println!("not available:\n{}", indented(&why)),
+        }
+    }
+    let set = std::env::var(HEADLESS_ENV).ok().filter(|v| !v.is_empty());
+    let how = match &set {
+        Some(value) => format!("{HEADLESS_ENV}={value} is set"),
+        None => format!("{HEADLESS_ENV} unset: the EGL device, else an invisible window"),
+    };
+    match gl_probe(&exe, &headless, None) {
+        Ok(line) => println!(
+            "  tests and --headless use here: the {} ({how})",
+            headless_path(&line).unwrap_or("unnamed path")
+        ),
+        Err(_) => println!(
+            "  tests and --headless have no OpenGL here ({how}): GL tests fail, `IRG_SKIP_GL=1` skips them"
+        ),
+    }
     println!("== OpenGL, in a window ==");
     let display =
         std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some();
     if !display && !cfg!(any(target_os = "windows", target_os = "macos")) {
         println!("  no display (DISPLAY / WAYLAND_DISPLAY unset): windowed runs need one, or `xvfb-run -a`");
     } else {
-        gl_check(&exe, &["--frames", "1"]);
+        match gl_probe(&exe, &["--frames", "1"], None) {
+            Ok(line) => println!("  {line}"),
+            Err(why) => println!("  not available:\n{}", indented(&why)),
+        }
     }
     Ok(())
 }
 
-/// Runs the smallest exercise for one frame and reports the OpenGL line the runtime logged, or
-/// the runtime's own one-sentence reason why there is none.
-fn gl_check(exe: &Path, args: &[&str]) {
-    let output = Command::new(exe)
-        .args(args)
-        .env("RUST_LOG", "irg_core=info")
-        .output();
-    match output {
-        Ok(out) => {
-            let text = String::from_utf8_lossy(&out.stderr);
-            match text.lines().find(|l| l.contains("OpenGL ")) {
-                Some(line) if out.status.success() => {
-                    let at = line.find("OpenGL ").unwrap_or(0);
-                    println!("  {} (3.3 core: yes)", line[at..].trim());
-                }
-                _ => println!("  not available ({}):\n{text}", out.status),
-            }
-        }
-        Err(e) => println!("  cannot start {}: {e}", exe.display()),
+/// The runtime's variable that forces a headless path (irg-core's `HEADLESS_ENV`; doctor builds
+/// without irg-core).
+const HEADLESS_ENV: &str = "IRG_HEADLESS";
+
+/// Runs the smallest exercise for one frame, with `IRG_HEADLESS` set to `headless` when given,
+/// and returns the OpenGL line the runtime logged (`... (3.3 core: yes)`), or the program's own
+/// reason why there is none.
+fn gl_probe(exe: &Path, args: &[&str], headless: Option<&str>) -> Result<String, String> {
+    let mut command = Command::new(exe);
+    command.args(args).env("RUST_LOG", "irg_core=info");
+    if let Some(value) = headless {
+        command.env(HEADLESS_ENV, value);
     }
+    let out = command
+        .output()
+        .map_err(|e| format!("cannot start {}: {e}", exe.display()))?;
+    let text = String::from_utf8_lossy(&out.stderr);
+    match text.lines().find(|l| l.contains("OpenGL ")) {
+        Some(line) if out.status.success() => {
+            let at = line.find("OpenGL ").unwrap_or(0);
+            Ok(format!("{} (3.3 core: yes)", line[at..].trim()))
+        }
+        _ => Err(format!("{} ({})", text.trim_end(), out.status)),
+    }
+}
+
+/// The path a headless run's OpenGL line names: `... (headless: EGL device, EGL 1.5)` gives
+/// `EGL device`.
+fn headless_path(line: &str) -> Option<&str> {
+    let rest = &line[line.find("(headless: ")? + "(headless: ".len()..];
+    rest.split([',', ')']).next()
+}
+
+fn indented(text: &str) -> String {
+    text.lines()
+        .map(|l| format!("    {l}"))
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_headless_path_is_read_from_the_runtime_line() {
+        let line = "OpenGL 4.5 (Core Profile) Mesa 22.3.6 on llvmpipe (LLVM 15.0.6, 256 bits) \
+                    (headless: invisible window, GLX 1.4) (3.3 core: yes)";
+        assert_eq!(headless_path(line), Some("invisible window"));
+        assert_eq!(
+            headless_path("OpenGL 4.5 on llvmpipe (headless: EGL device)"),
+            Some("EGL device")
+        );
+        assert_eq!(headless_path("OpenGL 4.5 on llvmpipe"), None);
+    }
 
     /// The README's prerequisites lines are what doctor prints when everything is missing, so a
     /// package added to one and not the other fails here (and `.ci/run` installs the README's).

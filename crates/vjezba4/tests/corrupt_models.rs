@@ -29,6 +29,9 @@ fn corrupt_models(dir: &Path) -> Vec<PathBuf> {
 
 #[test]
 fn a_corrupt_model_on_the_command_line_exits_1_without_a_panic() {
+    if testing::skip_gl() {
+        return;
+    }
     let tmp = tempfile::tempdir().unwrap_or_else(|e| panic!("{e}"));
     for path in corrupt_models(tmp.path()) {
         let out = testing::output_within(
@@ -39,9 +42,8 @@ fn a_corrupt_model_on_the_command_line_exits_1_without_a_panic() {
             &format!("vjezba4 on {}", path.display()),
         );
         let stderr = String::from_utf8_lossy(&out.stderr);
-        if stderr.contains("OpenGL") && std::env::var_os("CI").is_none() {
-            eprintln!("skipped: {stderr}");
-            return;
+        if stderr.contains("needs OpenGL 3.3") {
+            testing::fail_without_gl(&stderr);
         }
         assert_eq!(out.status.code(), Some(1), "{}: {stderr}", path.display());
         assert!(!stderr.contains("panicked"), "{stderr}");

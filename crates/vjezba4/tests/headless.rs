@@ -483,6 +483,9 @@ fn a_model_from_the_command_line_joins_the_list_first() {
 
 #[test]
 fn a_bad_model_path_is_an_error() {
+    if testing::skip_gl() {
+        return;
+    }
     // A fresh empty folder: the name surely does not exist there.
     let dir = tempfile::tempdir().unwrap();
     let missing = dir.path().join("vjezba4-no-such-model.obj");
@@ -494,10 +497,7 @@ fn a_bad_model_path_is_an_error() {
                 "{msg}"
             );
         }
-        Err(e @ StartError::NoOpenGl { .. }) => {
-            assert!(std::env::var_os("CI").is_none(), "{e}");
-            eprintln!("skipped: {e}");
-        }
+        Err(e @ StartError::NoOpenGl { .. }) => testing::fail_without_gl(&e),
         Err(e) => panic!("a missing model gave the wrong error: {e}"),
         Ok(_) => panic!("a missing model started"),
     }

@@ -1,18 +1,20 @@
-//! The headless runner: an EGL device (Mesa's llvmpipe on a machine without a GPU), a surfaceless
-//! OpenGL 3.3 core context and an offscreen framebuffer, driven at a fixed time step.
+//! The headless runner: an OpenGL 3.3 core context that shows nothing, an offscreen framebuffer,
+//! and a fixed time step. The context comes from an EGL device (surfaceless; Mesa's llvmpipe on a
+//! machine without a GPU) or, where that fails, from an invisible window (`window::hidden`: WGL,
+//! CGL, GLX or EGL); `IRG_HEADLESS` forces one path. Either way every frame goes into the same
+//! offscreen framebuffer, so pictures do not depend on the path.
 
+use std::ffi::OsStr;
 use std::path::Path;
 use std::rc::Rc;
 
-use glutin::api::egl::context::PossiblyCurrentContext;
-use glutin::api::egl::{device::Device, display::Display};
-use glutin::config::{Api, ConfigSurfaceTypes, ConfigTemplateBuilder};
-use glutin::context::{ContextApi, ContextAttributesBuilder, GlProfile, Version};
-use glutin::display::GlDisplay;
+use glutin::context::PossiblyCurrentContext;
+use glutin::display::{Display, GlDisplay};
 
 use super::ctx::Ctx;
 use super::player::{deliver, draw_frame, render_still, Next, Player, Stage, StageView};
 use super::script::Step;
+use super::window::hidden::{self, HiddenWindow};
 use super::{Exercise, RunOptions, StartError};
 use crate::assets::Assets;
 use crate::gl::{read_pixels_rgba, GlError, GlErrorCounter, GlInfo, OffscreenTarget, Screen};
@@ -21,58 +23,206 @@ use crate::input::Input;
 /// The fixed time step of headless runs, so animations and camera flights are reproducible.
 pub const HEADLESS_DT: f32 = 1.0 / 60.0;
 
-/// A surfaceless OpenGL context on an EGL device, current on this thread.
-pub struct HeadlessGl {
-    /// The glow context.
-    pub gl: glow::Context,
-    context: PossiblyCurrentContext,
-    _display: Display,
+/// The environment variable that forces a headless path: `egl` or `window`; unset (or empty)
+/// tries the EGL device first and the invisible window after it.
+pub const HEADLESS_ENV: &str = "IRG_HEADLESS";
+
+/// Where a headless context comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HeadlessPath {
+    /// A surfaceless context on an EGL device.
+    Egl,
+    /// A context current on an invisible window.
+    Window,
 }
 
-fn no_egl(what: &str, detail: impl std::fmt::Display) -> StartError {
-    StartError::NoOpenGl {
-        what: what.to_string(),
-        detail: detail.to_string(),
-        how: "headless runs need libEGL and Mesa: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri",
+impl HeadlessPath {
+    /// The paths a value of [`HEADLESS_ENV`] asks for, in the order they are tried.
+    pub fn requested(value: Option<&OsStr>) -> Result<&'static [HeadlessPath], StartError> {
+        match value.map(OsStr::to_str) {
+            None | Some(Some("")) => Ok(&[HeadlessPath::Egl, HeadlessPath::Window]),
+            Some(Some("egl")) => Ok(&[HeadlessPath::Egl]),
+            Some(Some("window")) => Ok(&[HeadlessPath::Window]),
+            Some(_) => Err(StartError::Environment {
+                name: HEADLESS_ENV,
+                value: value
+                    .map(|v| v.to_string_lossy().into_owned())
+                    .unwrap_or_default(),
+                expected: "`egl`, `window`, or unset (the EGL device, then an invisible window)",
+            }),
+        }
+    }
+
+    /// How the log and error messages name the path.
+    pub fn describe(self) -> &'static str {
+        match self {
+            HeadlessPath::Egl => "EGL device",
+            HeadlessPath::Window => "invisible window",
+        }
     }
 }
 
-/// Why one EGL device gave no usable context.
-#[derive(Debug, thiserror::Error)]
-enum DeviceError {
-    #[error("no EGL device found")]
-    NoDevice,
-    #[error(transparent)]
-    Egl(#[from] glutin::error::Error),
-    #[error("no OpenGL config on this EGL device")]
-    NoConfig,
-    #[error("the device offers OpenGL {} ({}), 3.3 is needed", .0.version, .0.renderer)]
-    TooOld(GlInfo),
+/// Why no path gave a context: each tried path with its reason, and what to install or run for
+/// those paths.
+fn no_context(forced: bool, failures: &[(HeadlessPath, String)]) -> StartError {
+    let tried: Vec<HeadlessPath> = failures.iter().map(|(p, _)| *p).collect();
+    let how = match tried[..] {
+        [HeadlessPath::Egl] => {
+            "the EGL path needs libEGL and Mesa: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri"
+        }
+        [HeadlessPath::Window] => {
+            "the window path needs a display: run it in a desktop session or under `xvfb-run -a`"
+        }
+        _ => {
+            "headless runs need libEGL and Mesa (apt-get install libegl1 libegl-mesa0 \
+             libgl1-mesa-dri) or a display for an invisible window (a desktop session, or \
+             `xvfb-run -a`)"
+        }
+    };
+    let what = if forced {
+        format!(
+            "cannot create a headless OpenGL 3.3 core context ({HEADLESS_ENV}={})",
+            if tried == [HeadlessPath::Egl] {
+                "egl"
+            } else {
+                "window"
+            }
+        )
+    } else {
+        "cannot create a headless OpenGL 3.3 core context".to_string()
+    };
+    StartError::NoOpenGl {
+        what,
+        detail: failures
+            .iter()
+            .map(|(path, reason)| format!("{}: {reason}", path.describe()))
+            .collect::<Vec<_>>()
+            .join("; "),
+        how,
+    }
+}
+
+/// An OpenGL 3.3 core context current on this thread that shows nothing.
+pub struct HeadlessGl {
+    /// The glow context.
+    pub gl: glow::Context,
+    keep: KeepAlive,
+}
+
+/// What the glow context needs alive. Field order is drop order: the context goes before the
+/// hidden window's surface and window, the display last.
+struct KeepAlive {
+    _context: PossiblyCurrentContext,
+    _window: Option<HiddenWindow>,
+    display: Display,
+}
+
+/// A made context: the context, the hidden window when there is one, and the display.
+type KeepAliveParts = (PossiblyCurrentContext, Option<HiddenWindow>, Display);
+
+/// Loads GL for the context current on this thread through `display` and checks that it is
+/// OpenGL 3.3 core; `Err` says what it is instead.
+fn checked_gl(display: &Display) -> Result<(glow::Context, GlInfo), String> {
+    // SAFETY: the context is current on this thread; symbols come from its own display.
+    let gl = unsafe { glow::Context::from_loader_function_cstr(|s| display.get_proc_address(s)) };
+    let info = GlInfo::query(&gl);
+    if !info.meets_requirement() {
+        return Err(format!(
+            "it offers OpenGL {} ({}), 3.3 is needed",
+            info.version, info.renderer
+        ));
+    }
+    Ok((gl, info))
 }
 
 impl HeadlessGl {
-    /// Creates the context on the first EGL device that gives OpenGL 3.3 core.
+    /// Creates the context by the paths [`HEADLESS_ENV`] asks for, the first that works.
     pub fn new() -> Result<Self, StartError> {
+        let value = std::env::var_os(HEADLESS_ENV);
+        let paths = HeadlessPath::requested(value.as_deref())?;
+        let mut failures = Vec::new();
+        for &path in paths {
+            let made = match path {
+                HeadlessPath::Egl => egl_device::context(),
+                HeadlessPath::Window => hidden::open().and_then(|(window, context, display)| {
+                    let (gl, info) = checked_gl(&display)?;
+                    Ok(((context, Some(window), display), gl, info))
+                }),
+            };
+            match made {
+                Ok(((context, window, display), gl, info)) => {
+                    log::info!(
+                        "OpenGL {} on {} (headless: {}, {})",
+                        info.version,
+                        info.renderer,
+                        path.describe(),
+                        display.version_string()
+                    );
+                    let keep = KeepAlive {
+                        _context: context,
+                        _window: window,
+                        display,
+                    };
+                    return Ok(HeadlessGl { gl, keep });
+                }
+                Err(reason) => {
+                    log::debug!("headless path {}: {reason}", path.describe());
+                    failures.push((path, reason));
+                }
+            }
+        }
+        Err(no_context(paths.len() == 1, &failures))
+    }
+}
+
+/// The EGL path: the first EGL device that gives a surfaceless OpenGL context. (macOS has no EGL.)
+#[cfg(not(target_vendor = "apple"))]
+mod egl_device {
+    use glutin::api::egl::{device::Device, display::Display};
+    use glutin::config::{Api, ConfigSurfaceTypes, ConfigTemplateBuilder};
+    use glutin::context::{ContextApi, ContextAttributesBuilder, GlProfile, Version};
+    use glutin::display::GlDisplay;
+
+    use super::{checked_gl, GlInfo, KeepAliveParts, PossiblyCurrentContext};
+
+    /// Why one EGL device gave no context.
+    #[derive(Debug, thiserror::Error)]
+    enum DeviceError {
+        #[error("no EGL device found")]
+        NoDevice,
+        #[error(transparent)]
+        Egl(#[from] glutin::error::Error),
+        #[error("no OpenGL config on this EGL device")]
+        NoConfig,
+        #[error("{0}")]
+        TooOld(String),
+    }
+
+    /// A context current on this thread on the first device that gives OpenGL 3.3 core.
+    pub(super) fn context() -> Result<(KeepAliveParts, glow::Context, GlInfo), String> {
         let devices: Vec<Device> = Device::query_devices()
-            .map_err(|e| no_egl("no EGL device could be listed", e))?
+            .map_err(|e| format!("no EGL device could be listed: {e}"))?
             .collect();
         let mut last_error = DeviceError::NoDevice;
         for device in &devices {
-            match Self::on_device(device) {
-                Ok(gl) => return Ok(gl),
+            match on_device(device) {
+                Ok(parts) => match checked_gl(&parts.2) {
+                    Ok((gl, info)) => return Ok((parts, gl, info)),
+                    Err(reason) => {
+                        log::debug!("EGL device {:?}: {reason}", device.name());
+                        last_error = DeviceError::TooOld(reason);
+                    }
+                },
                 Err(e) => {
                     log::debug!("EGL device {:?} unusable: {e}", device.name());
                     last_error = e;
                 }
             }
         }
-        Err(no_egl(
-            "cannot create a headless OpenGL 3.3 core context",
-            last_error,
-        ))
+        Err(last_error.to_string())
     }
 
-    fn on_device(device: &Device) -> Result<Self, DeviceError> {
+    fn on_device(device: &Device) -> Result<KeepAliveParts, DeviceError> {
         // SAFETY: no native display is passed, which `with_device` allows.
         let display = unsafe { Display::with_device(device, None) }?;
         let template = ConfigTemplateBuilder::new()
@@ -91,19 +241,20 @@ impl HeadlessGl {
         // SAFETY: the config belongs to the display.
         let context =
             unsafe { display.create_context(&config, &attributes) }?.make_current_surfaceless()?;
-        // SAFETY: the context is current on this thread; symbols come from its own display.
-        let gl =
-            unsafe { glow::Context::from_loader_function_cstr(|s| display.get_proc_address(s)) };
-        let info = GlInfo::query(&gl);
-        if !info.meets_requirement() {
-            return Err(DeviceError::TooOld(info));
-        }
-        log::info!("OpenGL {} on {}", info.version, info.renderer);
-        Ok(HeadlessGl {
-            gl,
-            context,
-            _display: display,
-        })
+        Ok((
+            PossiblyCurrentContext::Egl(context),
+            None,
+            glutin::display::Display::Egl(display),
+        ))
+    }
+}
+
+/// The EGL path on macOS, which has no EGL: it always fails, and the invisible window is tried.
+#[cfg(target_vendor = "apple")]
+mod egl_device {
+    pub(super) fn context() -> Result<(super::KeepAliveParts, glow::Context, super::GlInfo), String>
+    {
+        Err("macOS has no EGL".into())
     }
 }
 
@@ -116,25 +267,14 @@ pub struct HeadlessRun<E: Exercise> {
     target: Option<OffscreenTarget>,
     frames: u64,
     gl_holder: Rc<glow::Context>,
-    _egl: HeadlessGlHandle,
-}
-
-/// Keeps the EGL context and display alive after the glow context moved into an `Rc`.
-struct HeadlessGlHandle {
-    _context: PossiblyCurrentContext,
-    _display: Display,
+    keep: KeepAlive,
 }
 
 impl<E: Exercise> HeadlessRun<E> {
     /// Creates the context and the exercise at `size` (the exercise's default when `None`).
     pub fn new(size: Option<(u32, u32)>, model: Option<&Path>) -> Result<Self, StartError> {
         let size = size.unwrap_or(E::SIZE);
-        let HeadlessGl {
-            mut gl,
-            context,
-            _display,
-            ..
-        } = HeadlessGl::new()?;
+        let HeadlessGl { mut gl, keep, .. } = HeadlessGl::new()?;
         let errors = GlErrorCounter::default();
         errors.install(&mut gl);
         let gl = Rc::new(gl);
@@ -160,10 +300,7 @@ impl<E: Exercise> HeadlessRun<E> {
             target: Some(target),
             frames: 0,
             gl_holder: gl,
-            _egl: HeadlessGlHandle {
-                _context: context,
-                _display,
-            },
+            keep,
         })
     }
 
@@ -199,7 +336,7 @@ impl<E: Exercise> HeadlessRun<E> {
     /// The address of the GL function `name` on this run's context (null when the driver lacks
     /// it), for tests that need an entry point glow does not wrap, such as `glIsVertexArray`.
     pub fn gl_proc_address(&self, name: &std::ffi::CStr) -> *const std::ffi::c_void {
-        self._egl._display.get_proc_address(name)
+        self.keep.display.get_proc_address(name)
     }
 
     /// Frames rendered so far.
@@ -359,6 +496,58 @@ pub(crate) fn run_to_end<E: Exercise>(options: RunOptions) -> anyhow::Result<()>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use HeadlessPath::{Egl, Window};
+
+    #[test]
+    fn irg_headless_picks_the_paths_and_a_typo_is_an_error() {
+        let paths = |v: Option<&str>| HeadlessPath::requested(v.map(OsStr::new));
+        assert_eq!(paths(None).ok(), Some(&[Egl, Window][..]));
+        assert_eq!(paths(Some("")).ok(), Some(&[Egl, Window][..]));
+        assert_eq!(paths(Some("egl")).ok(), Some(&[Egl][..]));
+        assert_eq!(paths(Some("window")).ok(), Some(&[Window][..]));
+        for typo in ["EGL", "windows", "glx"] {
+            let err = paths(Some(typo)).map(|_| ()).unwrap_err().to_string();
+            assert!(
+                err.contains(&format!("IRG_HEADLESS=\"{typo}\""))
+                    && err.contains("`egl`, `window`"),
+                "{err}"
+            );
+        }
+    }
+
+    #[test]
+    fn without_a_context_the_error_names_each_path_tried_and_the_doctor() {
+        let both = no_context(
+            false,
+            &[
+                (Egl, "no EGL device found".into()),
+                (Window, "cannot start winit's event loop: no display".into()),
+            ],
+        )
+        .to_string();
+        assert!(
+            both.starts_with(
+                "cannot create a headless OpenGL 3.3 core context: EGL device: no EGL device \
+                 found; invisible window: cannot start winit's event loop: no display\n"
+            ),
+            "{both}"
+        );
+        for needed in ["libegl1", "xvfb-run -a", "cargo xtask doctor"] {
+            assert!(both.contains(needed), "{needed} missing: {both}");
+        }
+        let window = no_context(true, &[(Window, "no display".into())]).to_string();
+        assert!(
+            window.contains("(IRG_HEADLESS=window): invisible window: no display"),
+            "{window}"
+        );
+        assert!(
+            window.contains("xvfb-run -a") && !window.contains("libegl1"),
+            "{window}"
+        );
+        let egl = no_context(true, &[(Egl, "no EGL device found".into())]).to_string();
+        assert!(egl.contains("(IRG_HEADLESS=egl): EGL device:"), "{egl}");
+        assert!(egl.contains("libegl1") && !egl.contains("xvfb"), "{egl}");
+    }
 
     #[test]
     fn sizes_beyond_the_driver_are_clamped_per_side() {

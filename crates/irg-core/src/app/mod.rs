@@ -17,7 +17,7 @@ use std::process::ExitCode;
 pub use cli::{parse_size, Args};
 pub use ctx::Ctx;
 pub use fps::FpsCounter;
-pub use headless::{HeadlessRun, HEADLESS_DT};
+pub use headless::{HeadlessPath, HeadlessRun, HEADLESS_DT, HEADLESS_ENV};
 // The input vocabulary lives in its own leaf module; exercises keep naming it through `app`.
 pub use crate::input::{join_controls, Control, HeldKeys, Input, Key, MouseButton};
 pub use script::{parse_script, ScriptError, Step};
@@ -106,6 +106,16 @@ pub enum StartError {
         height: u32,
         /// What GL said.
         source: crate::gl::GlError,
+    },
+    /// An environment variable the runtime reads has a value it does not know.
+    #[error("{name}={value:?} is not understood; use {expected}")]
+    Environment {
+        /// The variable.
+        name: &'static str,
+        /// Its value.
+        value: String,
+        /// What it may be.
+        expected: &'static str,
     },
     /// The exercise's own set-up failed (missing shader or model, ...).
     #[error("{0:#}")]

@@ -3,7 +3,14 @@
 //!
 //! Runs are serialised by a process-wide lock: llvmpipe already uses every core for one context,
 //! and one context at a time keeps GL state and timings independent between tests.
+//!
+//! A GL test never passes silently: when no headless context can be made it fails with the
+//! reason. `IRG_SKIP_GL=1` is the explicit opt-out: then each GL test says on the terminal that it
+//! was skipped, and the test binary's last line counts them ([`skip_gl`]).
 
+use std::collections::BTreeSet;
+use std::ffi::OsStr;
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::sync::{Mutex, MutexGuard};
 
@@ -21,6 +28,83 @@ pub use soak::{
 };
 
 static GL_LOCK: Mutex<()> = Mutex::new(());
+
+/// The environment variable that skips GL tests instead of failing them: `IRG_SKIP_GL=1`.
+pub const SKIP_GL_ENV: &str = "IRG_SKIP_GL";
+
+/// The GL tests this process skipped (by name: a test may ask for several runs), for the line it
+/// prints as it exits.
+static SKIPPED_GL_TESTS: Mutex<BTreeSet<String>> = Mutex::new(BTreeSet::new());
+
+/// Whether a value of [`SKIP_GL_ENV`] skips GL tests: `1` does; unset, empty or `0` does not;
+/// anything else is a mistake, said as such rather than guessed at.
+fn skip_requested(value: Option<&OsStr>) -> Result<bool, String> {
+    match value.map(OsStr::to_str) {
+        None | Some(Some("" | "0")) => Ok(false),
+        Some(Some("1")) => Ok(true),
+        Some(_) => Err(format!(
+            "{SKIP_GL_ENV}={:?} is not understood: set it to 1 to skip the GL tests, or unset it",
+            value.map(|v| v.to_string_lossy()).unwrap_or_default()
+        )),
+    }
+}
+
+/// Whether this GL test is skipped because `IRG_SKIP_GL=1`. A skipped test says so on the
+/// terminal at once (written past libtest's capture, so it shows for a passing test too), and the
+/// test binary's last line, after libtest's summary, says how many it skipped. (`.ci/run` unsets
+/// it: the project's own CI runs every GL test; GitHub's Windows and macOS runners, which have no
+/// OpenGL 3.3, set it.) Tests that make a context without [`run`] call it first.
+pub fn skip_gl() -> bool {
+    let skip = skip_requested(std::env::var_os(SKIP_GL_ENV).as_deref())
+        .unwrap_or_else(|message| panic!("{message}"));
+    if !skip {
+        return false;
+    }
+    // libtest names each test's thread after the test.
+    let thread = std::thread::current();
+    let test = thread.name().unwrap_or("unnamed thread").to_string();
+    let mut skipped = SKIPPED_GL_TESTS
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    let first = skipped.is_empty();
+    if skipped.insert(test.clone()) {
+        let line = format!("skipped GL test {test} ({SKIP_GL_ENV}=1)\n");
+        let _ = std::io::stderr().write_all(line.as_bytes());
+    }
+    if first {
+        extern "C" {
+            fn atexit(callback: extern "C" fn()) -> std::ffi::c_int;
+        }
+        // SAFETY: `atexit` is the C runtime's; the callback only reads a static and writes to
+        // stderr, both valid while the process exits.
+        if unsafe { atexit(report_skipped_gl_tests) } != 0 {
+            let _ = std::io::stderr()
+                .write_all(b"cannot register the count of skipped GL tests for the exit\n");
+        }
+    }
+    true
+}
+
+/// Runs as the test binary exits, after libtest's `test result` line.
+extern "C" fn report_skipped_gl_tests() {
+    let count = SKIPPED_GL_TESTS
+        .lock()
+        .map_or_else(|poisoned| poisoned.into_inner().len(), |s| s.len());
+    let _ = std::io::stderr().write_all(
+        format!("{SKIP_GL_ENV}=1: {count} GL test(s) of this test binary were skipped, not run\n")
+            .as_bytes(),
+    );
+}
+
+/// Fails the running GL test because no OpenGL context could be made, with `reason` (the
+/// runtime's message, which names the path tried, what to install and `cargo xtask doctor`) and
+/// the way to skip instead.
+pub fn fail_without_gl(reason: &dyn std::fmt::Display) -> ! {
+    panic!(
+        "{reason}\nGL tests fail where no OpenGL context can be made; `{SKIP_GL_ENV}=1` skips them \
+         instead (and counts them)."
+    )
+}
 
 thread_local! {
     static HOLDS_LOCK: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
@@ -139,9 +223,10 @@ impl<E: Exercise> TestRun<E> {
 /// Runs `E` headless at `size` (its default when `None`) through `script`, then renders one more
 /// frame and reads it back.
 ///
-/// Returns `None` (after printing why) when this machine has no EGL/OpenGL 3.3 and `CI` is not
-/// set; with `CI` set that is a test failure, so CI can never pass by skipping. Any other failure
-/// (the exercise cannot start, a bad script) panics with the message.
+/// Returns `None` only when `IRG_SKIP_GL=1` skips GL tests ([`skip_gl`]). Without a context
+/// (neither an EGL device nor an invisible window gives OpenGL 3.3) the test fails with the reason
+/// ([`fail_without_gl`]); any other failure (the exercise cannot start, a bad script) panics with
+/// the message.
 pub fn run<E: Exercise>(size: Option<(u32, u32)>, script: &str) -> Option<TestRun<E>> {
     run_with_model::<E>(size, None, script)
 }
@@ -152,6 +237,9 @@ pub fn run_with_model<E: Exercise>(
     model: Option<PathBuf>,
     script: &str,
 ) -> Option<TestRun<E>> {
+    if skip_gl() {
+        return None;
+    }
     // A second run while this thread still holds a TestRun would wait for itself forever.
     assert!(
         !HOLDS_LOCK.with(|h| h.get()),
@@ -163,16 +251,10 @@ pub fn run_with_model<E: Exercise>(
     let steps: Vec<Step> = parse_script(script).unwrap_or_else(|e| panic!("bad test script: {e}"));
     let run = match HeadlessRun::<E>::new(size, model.as_deref()) {
         Ok(r) => r,
-        Err(e @ StartError::NoOpenGl { .. }) => {
-            if std::env::var_os("CI").is_some() {
-                panic!("CI is set but no headless OpenGL context could be made:\n{e}");
-            }
-            eprintln!("skipped: no headless OpenGL here ({e})");
-            return None;
-        }
+        Err(e @ StartError::NoOpenGl { .. }) => fail_without_gl(&e),
         Err(e) => panic!("{} failed to start: {e}", E::TITLE),
     };
-    // Only a live TestRun marks the thread; a skipped run leaves it free for the next one.
+    // Only a live TestRun marks the thread.
     HOLDS_LOCK.with(|h| h.set(true));
     let mut test_run = TestRun {
         run,
@@ -749,6 +831,32 @@ mod tests {
         assert!(compare(&a, &c, Tolerance::default())
             .unwrap_err()
             .contains("size"));
+    }
+
+    #[test]
+    fn only_one_skips_gl_tests_and_a_typo_is_an_error() {
+        let skip = |v: Option<&str>| skip_requested(v.map(OsStr::new));
+        assert_eq!(skip(None), Ok(false));
+        assert_eq!(skip(Some("")), Ok(false));
+        assert_eq!(skip(Some("0")), Ok(false));
+        assert_eq!(skip(Some("1")), Ok(true));
+        let err = skip(Some("yes")).unwrap_err();
+        assert!(
+            err.contains("IRG_SKIP_GL=\"yes\"") && err.contains("set it to 1"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_test_without_gl_fails_with_the_reason_and_the_way_to_skip() {
+        let failed = std::panic::catch_unwind(|| fail_without_gl(&"no EGL device found"));
+        let payload = failed.expect_err("it panics");
+        let message = payload
+            .downcast_ref::<String>()
+            .cloned()
+            .unwrap_or_default();
+        assert!(message.starts_with("no EGL device found\n"), "{message}");
+        assert!(message.contains("`IRG_SKIP_GL=1` skips them"), "{message}");
     }
 
     #[test]

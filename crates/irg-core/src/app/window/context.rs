@@ -199,7 +199,8 @@ pub(super) fn close_display(display: Display) {
     drop(display);
 }
 
-fn pick_config(configs: Box<dyn Iterator<Item = Config> + '_>) -> Config {
+/// The config a window's context uses: also the hidden window's of headless runs.
+pub(super) fn pick_config(configs: Box<dyn Iterator<Item = Config> + '_>) -> Config {
     // Prefer no multisampling (the raster labs show single fragments) and a real depth buffer.
     configs
         .reduce(|best, c| {

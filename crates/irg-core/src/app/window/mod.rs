@@ -3,9 +3,11 @@
 //! survives a window minimised to 0x0, and in debug builds reloads shaders edited while it runs.
 //!
 //! Its parts: `context` makes the window and its OpenGL context, `keys` translates winit's input,
-//! `reload` watches shader files; scripts are played by the same player as headless runs.
+//! `reload` watches shader files, `hidden` makes the invisible window of headless runs that have
+//! no EGL device; scripts are played by the same player as headless runs.
 
 mod context;
+pub(super) mod hidden;
 mod keys;
 mod reload;
 
