@@ -50,13 +50,11 @@ pub fn cli() -> ExitCode {
 pub fn run(args: &Args) -> anyhow::Result<String> {
     let path = match &args.model {
         Some(path) => path.clone(),
-        None => {
-            let found = Assets::locate()
-                .and_then(|assets| assets.resource(DEFAULT_MODEL))
-                .context("the default model was not found; pass a model path")?;
-            // The compile-time workspace root reads `crates/irg-core/../..`; print the plain path.
-            found.canonicalize().unwrap_or(found)
-        }
+        // Not canonicalised: on Windows that gives a `\\?\C:\...` path, no plainer to read, in
+        // which a `/` (of `glava/glava.obj`, or of a folder in an OBJ's `mtllib`) is no separator.
+        None => Assets::locate()
+            .and_then(|assets| assets.resource(DEFAULT_MODEL))
+            .context("the default model was not found; pass a model path")?,
     };
     report(&path)
 }

@@ -7,12 +7,11 @@ use irg_core::assets::import::load_model;
 use irg_core::assets::workspace_root;
 use primjer_assimp::{report, run, Args};
 
-/// A file under `resources/`, without the `..` of the compile-time workspace root, as the
-/// default model is printed.
+/// A file under `resources/` as a model's path is printed: made absolute, as `load_model` does
+/// (which on Windows also turns the `/` of `glava/glava.obj` into `\\`).
 fn resource(name: &str) -> PathBuf {
     let path = workspace_root().join("resources").join(name);
-    path.canonicalize()
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    std::path::absolute(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 #[test]
@@ -87,6 +86,35 @@ fn glava_is_the_default_and_finds_its_five_textures() {
     }
     assert!(text.contains("  first 10 uvs (of "), "{text}");
     assert!(text.contains("  first 10 normals (of "), "{text}");
+    assert!(text.contains("warnings: none"), "{text}");
+}
+
+/// A student's model under a user name with a space and non-ASCII letters (Windows:
+/// `C:\Users\Ivana Horvat-Šimić\`): assimp opens it, its `.mtl` and all five textures.
+#[test]
+fn a_model_in_a_folder_with_spaces_and_non_ascii_letters_loads_with_its_textures() {
+    let home = tempfile::tempdir().unwrap_or_else(|e| panic!("{e}"));
+    let dir = home.path().join("Ivana Horvat-Šimić").join("lab 4 (glava)");
+    std::fs::create_dir_all(dir.join("textures")).unwrap_or_else(|e| panic!("{e}"));
+    let source = resource("glava");
+    for name in ["glava.obj", "glava.mtl"] {
+        std::fs::copy(source.join(name), dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+    let textures = std::fs::read_dir(source.join("textures")).unwrap_or_else(|e| panic!("{e}"));
+    for entry in textures {
+        let from = entry.unwrap_or_else(|e| panic!("{e}")).path();
+        let to = dir
+            .join("textures")
+            .join(from.file_name().unwrap_or_default());
+        std::fs::copy(&from, &to).unwrap_or_else(|e| panic!("{}: {e}", from.display()));
+    }
+    let text = report(&dir.join("glava.obj")).unwrap_or_else(|e| panic!("{e:#}"));
+    assert!(
+        text.contains(&format!("model: {}\n", dir.join("glava.obj").display())),
+        "{text}"
+    );
+    assert!(text.contains("  textures: 5\n"), "{text}");
+    assert_eq!(text.matches("exists, loads: 512x512").count(), 5, "{text}");
     assert!(text.contains("warnings: none"), "{text}");
 }
 

@@ -117,9 +117,11 @@ pub fn parse_script(text: &str) -> Result<Vec<Step>, ScriptError> {
                 },
                 _ => return Err(err("expects a width and a height from 1 to 16384")),
             },
-            "screenshot" => match args {
-                [p] => steps.push(Step::Screenshot(PathBuf::from(p))),
-                _ => return Err(err("expects one path (without spaces)")),
+            // The rest of the command is the path, so a folder with spaces works (Windows users
+            // are often `C:\Users\Ivana Horvat-Šimić\`); only `;` and a line end end it.
+            "screenshot" => match command[words[0].len()..].trim() {
+                "" => return Err(err("expects one path")),
+                p => steps.push(Step::Screenshot(PathBuf::from(p))),
             },
             other => return Err(err(&format!("unknown command `{other}` (known: click, rclick, mclick, move, mouse, scroll, key, down, up, frames, resize, screenshot)"))),
         }
@@ -189,6 +191,20 @@ mod tests {
         assert_eq!(s[25], Step::Event(KeyPress(Key::Escape)));
         assert_eq!(s[27], Step::Event(KeyPress(Key::Left)));
         assert_eq!(s[29], Step::Event(KeyPress(Key::Char('7'))));
+    }
+
+    #[test]
+    fn screenshot_paths_keep_spaces_backslashes_and_non_ascii() {
+        for path in [
+            r"C:\Users\Ivana Horvat-Šimić\Desktop\out.png",
+            r"\\server\share\lab 1\out.png",
+            "/home/ivana/irg lab/out.png",
+            "out.png",
+        ] {
+            let steps = parse_script(&format!("key a;  screenshot   {path} \r\nframes 2")).unwrap();
+            assert_eq!(steps[2], Step::Screenshot(PathBuf::from(path)), "{path}");
+            assert_eq!(steps[3], Step::Frames(2));
+        }
     }
 
     #[test]
