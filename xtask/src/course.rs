@@ -13,6 +13,20 @@ pub struct Lab {
     pub tasks: &'static [Task],
     /// The most the extras of this lab count for, in tenths of a point, where the manual caps them.
     pub extras_max_tenths: Option<u32>,
+    /// Headless runs that show the lab's main picture and, where it shows, each extra task: the
+    /// grader compares a student's pictures with the reference's, the gallery commits them.
+    pub scenarios: &'static [Scenario],
+}
+
+/// One headless run of a lab's program and the picture it ends with.
+pub struct Scenario {
+    /// The picture's file stem, unique within the lab (`main`, `integer`, ...).
+    pub name: &'static str,
+    /// What the picture shows, in a sentence.
+    pub shows: &'static str,
+    /// The program's arguments besides `--headless` and `--screenshot PATH` (a model path,
+    /// `--size`, `--input SCRIPT`), as a shell would pass them.
+    pub args: &'static [&'static str],
 }
 
 /// One task of a lab.
@@ -41,6 +55,55 @@ const fn extra(tenths: u32, what: &'static str, tests: &'static [&'static str]) 
     }
 }
 
+/// Four vertices of a convex quadrilateral on lab 2's 48 x 48 raster (480 x 480), clockwise on the
+/// screen, for the scenarios of vjezba2.
+macro_rules! v2_polygon {
+    () => {
+        "click 105 385; click 405 405; click 425 125; click 185 65"
+    };
+}
+
+/// Lab 3's five clicks at 640 x 480: three red, a green and a blue.
+macro_rules! v3_clicks {
+    () => {
+        "key 1; click 80 400; click 200 120; click 320 400; key 2; click 440 120; key 3; \
+         click 560 400"
+    };
+}
+
+/// Lab 7's four control points from four camera positions (the path of its tests).
+macro_rules! v7_four_points {
+    () => {
+        "key p; down w; frames 45; up w; down a; frames 45; up a; key tab; mouse 60 0; key p; \
+         down w; frames 45; up w; down d; frames 90; up d; mouse -40 30; key p; down q; frames 45; \
+         up q; down s; frames 60; up s; down d; frames 30; up d; mouse 0 -30; key p"
+    };
+}
+
+/// From the fourth point, the camera backs off and turns to see the points and curves whole.
+macro_rules! v7_overview {
+    () => {
+        "mouse -150 -50; down s; frames 150; up s; down e; frames 30; up e; down a; frames 30; up a"
+    };
+}
+
+/// The four points, seen whole.
+macro_rules! v7_points {
+    () => {
+        concat!(v7_four_points!(), "; ", v7_overview!())
+    };
+}
+
+/// Lab 1's scenarios draw these segments (clicks at fragment centres of a 40 x 40 raster): a
+/// shallow and a steep one, a horizontal one and a diagonal, in both click orders.
+macro_rules! vjezba1_segments {
+    () => {
+        "click 25 375; click 375 215; click 205 45; click 125 375; click 385 205; \
+         click 35 205; click 65 65; click 345 335"
+    };
+}
+const VJEZBA1_SEGMENTS: &str = vjezba1_segments!();
+
 /// The sixteen programs, in the order of the manual.
 pub const LABS: &[Lab] = &[
     Lab {
@@ -66,6 +129,7 @@ pub const LABS: &[Lab] = &[
             ),
         ],
         extras_max_tenths: None,
+        scenarios: &[],
     },
     Lab {
         name: "primjer-opengl",
@@ -82,6 +146,20 @@ pub const LABS: &[Lab] = &[
             ),
         ],
         extras_max_tenths: None,
+        scenarios: &[
+            Scenario {
+                name: "main",
+                shows: "Key T at 640x240: lab 5's square viewports, the five panels in the one row \
+                        that makes them largest (figure 5.1).",
+                args: &["--size", "640x240", "--input", "key t"],
+            },
+            Scenario {
+                name: "grid",
+                shows: "The template's five ways of drawing triangles, each in its viewport of the \
+                        2 x 3 grid.",
+                args: &["--size", "600x400"],
+            },
+        ],
     },
     Lab {
         name: "primjer-assimp",
@@ -90,6 +168,7 @@ pub const LABS: &[Lab] = &[
                the same way.",
         tasks: &[],
         extras_max_tenths: None,
+        scenarios: &[],
     },
     Lab {
         name: "vjezba1",
@@ -146,6 +225,28 @@ pub const LABS: &[Lab] = &[
             ),
         ],
         extras_max_tenths: Some(10),
+        scenarios: &[
+            Scenario {
+                name: "main",
+                shows: "four segments in every direction, drawn in blue with Bresenham",
+                args: &["--size", "400x400", "--input", VJEZBA1_SEGMENTS],
+            },
+            Scenario {
+                name: "clipping",
+                shows: "the same segments clipped to the centred half window, its border green",
+                args: &["--size", "400x400", "--input", concat!("rclick 200 200; ", vjezba1_segments!())],
+            },
+            Scenario {
+                name: "length",
+                shows: "extra: each segment coloured by its length",
+                args: &["--size", "400x400", "--input", concat!("key L; ", vjezba1_segments!())],
+            },
+            Scenario {
+                name: "antialiased",
+                shows: "extra: the segments antialiased (Xiaolin Wu)",
+                args: &["--size", "400x400", "--input", concat!("key A; ", vjezba1_segments!())],
+            },
+        ],
     },
     Lab {
         name: "vjezba2",
@@ -204,6 +305,51 @@ pub const LABS: &[Lab] = &[
             ),
         ],
         extras_max_tenths: Some(5),
+        scenarios: &[
+            Scenario {
+                name: "main",
+                shows: "A convex quadrilateral from four clicks, filled by the first right click; \
+                        four tested points, green inside, red outside.",
+                args: &[
+                    "--size",
+                    "480x480",
+                    "--input",
+                    concat!(
+                        v2_polygon!(),
+                        "; rclick 1 1; rclick 255 255; rclick 445 445; rclick 95 145; \
+                         rclick 305 105"
+                    ),
+                ],
+            },
+            Scenario {
+                name: "edges",
+                shows: "The same four vertices before the fill: the edges drawn with lab 1's \
+                        Bresenham.",
+                args: &["--size", "480x480", "--input", v2_polygon!()],
+            },
+            Scenario {
+                name: "vertex-distance",
+                shows: "Extra (V): the filled interior coloured by the distance to the nearest \
+                        vertex.",
+                args: &[
+                    "--size",
+                    "480x480",
+                    "--input",
+                    concat!("key v; ", v2_polygon!(), "; rclick 1 1"),
+                ],
+            },
+            Scenario {
+                name: "edge-distance",
+                shows: "Extra (E): every fragment of the raster coloured by its distance to the \
+                        nearest edge.",
+                args: &[
+                    "--size",
+                    "480x480",
+                    "--input",
+                    concat!("key e; ", v2_polygon!(), "; rclick 1 1"),
+                ],
+            },
+        ],
     },
     Lab {
         name: "vjezba3",
@@ -259,6 +405,56 @@ pub const LABS: &[Lab] = &[
             ),
         ],
         extras_max_tenths: Some(10),
+        scenarios: &[
+            Scenario {
+                name: "main",
+                shows: "Five clicks (three red, a green, a blue): three indexed triangles with \
+                        interpolated colours; the square shows the colour after R +++++ and G +++.",
+                args: &[
+                    "--size",
+                    "640x480",
+                    "--input",
+                    concat!(
+                        v3_clicks!(),
+                        "; key r; key plus; key plus; key plus; key plus; key plus; \
+                         key g; key plus; key plus; key plus"
+                    ),
+                ],
+            },
+            Scenario {
+                name: "thick-lines",
+                shows: "Extra (L): thick black lines through the points in click order.",
+                args: &["--size", "640x480", "--input", concat!(v3_clicks!(), "; key l")],
+            },
+            Scenario {
+                name: "rubber-band",
+                shows: "Extra (E): the rubber-band triangle from the last two clicks to the \
+                        pointer, in yellow.",
+                args: &[
+                    "--size",
+                    "640x480",
+                    "--input",
+                    concat!(v3_clicks!(), "; key 4; move 600 160; key e"),
+                ],
+            },
+            Scenario {
+                name: "time",
+                shows: "Extra (T): vertex colours changed by the time, after 1.5 s (orange, \
+                        purple, cyan and white clicks: a pure colour's phase is a whole turn).",
+                args: &[
+                    "--size",
+                    "640x480",
+                    "--input",
+                    "key t; key 7; click 80 400; click 200 120; key 8; click 320 400; key 5; \
+                     click 440 120; key 9; click 560 400; frames 90",
+                ],
+            },
+            Scenario {
+                name: "fragcoord",
+                shows: "Extra (F): fragment colours mixed with a colour from gl_FragCoord.",
+                args: &["--size", "640x480", "--input", concat!("key f; ", v3_clicks!())],
+            },
+        ],
     },
     Lab {
         name: "vjezba4",
@@ -284,6 +480,20 @@ pub const LABS: &[Lab] = &[
             ),
         ],
         extras_max_tenths: None,
+        scenarios: &[
+            Scenario {
+                name: "main",
+                shows: "The robot head normalised into [-1, 1]^3 as a wireframe, the cube's \
+                        outline in blue, seen from the front.",
+                args: &["--size", "640x480"],
+            },
+            Scenario {
+                name: "three-quarter",
+                shows: "Key V: the same turned to a three-quarter view, the whole cube [-1, 1]^3 \
+                        around the head.",
+                args: &["--size", "640x480", "--input", "key v"],
+            },
+        ],
     },
     Lab {
         name: "vjezba5a",
@@ -330,6 +540,51 @@ pub const LABS: &[Lab] = &[
             ),
         ],
         extras_max_tenths: None,
+        scenarios: &[
+            Scenario {
+                name: "main",
+                shows: "Two instances of the normalised cube with their model matrices, seen by \
+                        lookAt and a perspective projection (figure 5.2c).",
+                args: &["--size", "640x480"],
+            },
+            Scenario {
+                name: "camera",
+                shows: "The camera steered: the mouse turned it, S moved it back and Q up (5.2.3).",
+                args: &[
+                    "--size",
+                    "640x480",
+                    "--input",
+                    "key tab; mouse 80 40; down s; frames 40; up s; down q; frames 20; up q",
+                ],
+            },
+            Scenario {
+                name: "figure-5.2c",
+                shows: "Key R: the manual's check, lookAt((3,4,1), 0, y) and frustum(-0.5, 0.5, \
+                        -0.5, 0.5, 1, 100) in the centred square.",
+                args: &["--size", "640x480", "--input", "key r"],
+            },
+            Scenario {
+                name: "global-axes",
+                shows: "Extra (X): the global axes, x red, y green, z blue.",
+                args: &["--size", "640x480", "--input", "key x"],
+            },
+            Scenario {
+                name: "local-axes",
+                shows: "Extra (L): every object's local axes.",
+                args: &["--size", "640x480", "--input", "key l"],
+            },
+            Scenario {
+                name: "steer-object",
+                shows: "Extra (2): object 2 steered instead of the camera, moved right and forward \
+                        along its own axes.",
+                args: &[
+                    "--size",
+                    "640x480",
+                    "--input",
+                    "key 2; down d; frames 30; up d; down w; frames 20; up w",
+                ],
+            },
+        ],
     },
     Lab {
         name: "vjezba5b",
@@ -362,6 +617,20 @@ pub const LABS: &[Lab] = &[
             ),
         ],
         extras_max_tenths: None,
+        scenarios: &[
+            Scenario {
+                name: "main",
+                shows: "Lab 5a's picture with the own translate3d, rotate3d, scale3d, look_at and \
+                        frustum.",
+                args: &["--size", "640x480"],
+            },
+            Scenario {
+                name: "figure-5.2b",
+                shows: "Key Z: the view matrix only, z dropped (figure 5.2b); parts of the cube \
+                        fall outside the window.",
+                args: &["--size", "640x480", "--input", "key z"],
+            },
+        ],
     },
     Lab {
         name: "vjezba6",
@@ -386,6 +655,20 @@ pub const LABS: &[Lab] = &[
             ),
         ],
         extras_max_tenths: None,
+        scenarios: &[
+            Scenario {
+                name: "main",
+                shows: "Two cubes without their back faces: the left culled in scene space, the \
+                        right in projection space (geometry shaders).",
+                args: &["--size", "640x480"],
+            },
+            Scenario {
+                name: "head",
+                shows: "Key H, closer: both bodies are the robot head, back faces removed (figure \
+                        6.1).",
+                args: &["--size", "640x480", "--input", "key h; down w; frames 50; up w"],
+            },
+        ],
     },
     Lab {
         name: "vjezba7",
@@ -447,6 +730,68 @@ pub const LABS: &[Lab] = &[
             ),
         ],
         extras_max_tenths: None,
+        scenarios: &[
+            Scenario {
+                name: "main",
+                shows: "Four control points from camera positions: the control polygon (black), \
+                        the Bezier curve (purple) and the interpolating cubic (cyan).",
+                args: &["--size", "640x480", "--input", v7_points!()],
+            },
+            Scenario {
+                name: "flight",
+                shows: "Space: the camera 2.5 s along the interpolating cubic, looking at the \
+                        origin.",
+                args: &[
+                    "--size",
+                    "640x480",
+                    "--input",
+                    concat!(v7_points!(), "; key space; frames 150"),
+                ],
+            },
+            Scenario {
+                name: "tangent",
+                shows: "Extra (L): the same flight looking along the curve's tangent.",
+                args: &[
+                    "--size",
+                    "640x480",
+                    "--input",
+                    concat!(v7_points!(), "; key l; key space; frames 150"),
+                ],
+            },
+            Scenario {
+                name: "slerp",
+                shows: "Extra (L twice): the same flight with the stored orientations interpolated \
+                        by SLERP.",
+                args: &[
+                    "--size",
+                    "640x480",
+                    "--input",
+                    concat!(v7_points!(), "; key l; key l; key space; frames 150"),
+                ],
+            },
+            Scenario {
+                name: "geometry-shader",
+                shows: "Extra (G): the curves of the four points built in the geometry shader.",
+                args: &["--size", "640x480", "--input", concat!(v7_points!(), "; key g")],
+            },
+            Scenario {
+                name: "n-points",
+                shows: "Extra (N): a fifth point, and the interpolating curve through all five.",
+                args: &[
+                    "--size",
+                    "640x480",
+                    "--input",
+                    concat!(
+                        v7_four_points!(),
+                        // The fifth point, and back to where the fourth was taken.
+                        "; down e; frames 60; up e; down a; frames 30; up a; key p; ",
+                        "down q; frames 60; up q; down d; frames 30; up d; ",
+                        v7_overview!(),
+                        "; key n"
+                    ),
+                ],
+            },
+        ],
     },
     Lab {
         name: "vjezba8a",
@@ -469,6 +814,14 @@ pub const LABS: &[Lab] = &[
             ),
         ],
         extras_max_tenths: None,
+        scenarios: &[
+            Scenario {
+                name: "main",
+                shows: "Constant shading: one Phong colour per triangle, computed at its centre in \
+                        the geometry shader (figure 8.6a).",
+                args: &["--size", "600x400"],
+            },
+        ],
     },
     Lab {
         name: "vjezba8b",
@@ -491,6 +844,14 @@ pub const LABS: &[Lab] = &[
             ),
         ],
         extras_max_tenths: None,
+        scenarios: &[
+            Scenario {
+                name: "main",
+                shows: "Gouraud shading: the Phong model per vertex, the colour interpolated \
+                        (figure 8.6b).",
+                args: &["--size", "600x400"],
+            },
+        ],
     },
     Lab {
         name: "vjezba8c",
@@ -539,6 +900,36 @@ pub const LABS: &[Lab] = &[
             ),
         ],
         extras_max_tenths: None,
+        scenarios: &[
+            Scenario {
+                name: "main",
+                shows: "Phong shading: the Phong model per fragment with interpolated normals \
+                        (figure 8.6c).",
+                args: &["--size", "600x400"],
+            },
+            Scenario {
+                name: "toon",
+                shows: "Extra (T): toon shading, the diffuse factor in four steps (figure 8.7).",
+                args: &["--size", "600x400", "--input", "key t"],
+            },
+            Scenario {
+                name: "roughness",
+                shows: "Extra (+ ten times): roughness 1, Oren-Nayar diffuse and a spread \
+                        highlight: a flatter look.",
+                args: &[
+                    "--size",
+                    "600x400",
+                    "--input",
+                    "key plus; key plus; key plus; key plus; key plus; key plus; key plus; \
+                     key plus; key plus; key plus",
+                ],
+            },
+            Scenario {
+                name: "three-lights",
+                shows: "Extra (L): three coloured lights, their intensities added.",
+                args: &["--size", "600x400", "--input", "key l"],
+            },
+        ],
     },
     Lab {
         name: "vjezba9",
@@ -583,6 +974,34 @@ pub const LABS: &[Lab] = &[
             ),
         ],
         extras_max_tenths: None,
+        scenarios: &[
+            Scenario {
+                name: "main",
+                shows: "The robot head, closer, with its diffuse texture in place of Kd.",
+                args: &["--size", "600x400", "--input", "down w; frames 30; up w"],
+            },
+            Scenario {
+                name: "ambient-occlusion",
+                shows: "Extra (1): the ambient occlusion map darkens the ambient term in the \
+                        creases.",
+                args: &["--size", "600x400", "--input", "down w; frames 30; up w; key 1"],
+            },
+            Scenario {
+                name: "glossiness",
+                shows: "Extra (2): the glossiness map sets the specular exponent per texel.",
+                args: &["--size", "600x400", "--input", "down w; frames 30; up w; key 2"],
+            },
+            Scenario {
+                name: "normal-map",
+                shows: "Extra (3): the normal map gives the panels and rivets their relief.",
+                args: &["--size", "600x400", "--input", "down w; frames 30; up w; key 3"],
+            },
+            Scenario {
+                name: "parallax",
+                shows: "Extra (3 and 4): the normal map with parallax mapping from the height map.",
+                args: &["--size", "600x400", "--input", "down w; frames 30; up w; key 3; key 4"],
+            },
+        ],
     },
     Lab {
         name: "vjezba10",
@@ -621,11 +1040,37 @@ pub const LABS: &[Lab] = &[
             ),
         ],
         extras_max_tenths: None,
+        scenarios: &[
+            Scenario {
+                name: "main",
+                shows: "Twelve textured bodies under one spotlight with shadow mapping: ambient \
+                        only in shadow and outside the cone.",
+                args: &["--size", "640x360"],
+            },
+            Scenario {
+                name: "shadow-map",
+                shows: "Key M: the light's depth map in the corner, linearised, near bright \
+                        (figure 10.2b).",
+                args: &["--size", "640x360", "--input", "key m"],
+            },
+            Scenario {
+                name: "without-fixes",
+                shows: "Extra (B and P off): what the artefact fixes remove: shadow acne without \
+                        the bias, hard staircase edges without PCF.",
+                args: &["--size", "640x360", "--input", "key b; key p"],
+            },
+            Scenario {
+                name: "three-lights",
+                shows: "Extra (L): three spotlights, red, green and blue, each with its own map; \
+                        their light adds up where they overlap.",
+                args: &["--size", "640x360", "--input", "key l"],
+            },
+        ],
     },
 ];
 
 /// "0.3", "1.0": tenths of a point as the manual writes them.
-fn points(tenths: u32) -> String {
+pub fn points(tenths: u32) -> String {
     format!("{}.{}", tenths / 10, tenths % 10)
 }
 

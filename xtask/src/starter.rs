@@ -44,8 +44,12 @@ const TEACHER_ONLY: &[&str] = &[
     ".github/",
     "docs/",
     "tests/tests/tidy.rs",
+    "xtask/src/grade/",
     "xtask/src/starter.rs",
+    "xtask/src/starter_check.rs",
     "xtask/src/course.rs",
+    "xtask/src/gallery.rs",
+    "xtask/src/scenario.rs",
 ];
 /// A line of the teacher's xtask that ends with this comment is left out of the student's copy.
 const TEACHER_LINE: &str = "// teacher only";
@@ -195,6 +199,19 @@ fn strip(file: &str, text: &str, lab: &str, regions: &[Region]) -> Result<String
         out.push('\n');
     }
     Ok(out)
+}
+
+/// The solution `text` of `file` with only the regions whose task line contains `task` replaced
+/// by their starter: a submission that left that one task undone (the grader's check uses it).
+pub fn strip_task(file: &str, text: &str, lab: &str, task: &str) -> Result<String> {
+    let chosen: Vec<Region> = regions(file, text)?
+        .into_iter()
+        .filter(|r| r.task.contains(task))
+        .collect();
+    if chosen.is_empty() {
+        bail!("{file}: no solution region whose task says `{task}`");
+    }
+    strip(file, text, lab, &chosen)
 }
 
 /// The starter's text with its TODO blocks replaced, in order, by the solution's regions: the

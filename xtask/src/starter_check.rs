@@ -18,8 +18,8 @@ const SCRIPT: &str = "frames 1; click 120 120; click 320 200; click 220 320; cli
                       rclick 200 200; rclick 210 210; move 260 240; key Space; key 1; key 2; \
                       key A; key C; key W; frames 3";
 
-/// A scratch folder removed when dropped, also when the check fails half-way.
-struct Scratch(PathBuf);
+/// A scratch folder removed when dropped, also when a check fails half-way.
+pub struct Scratch(pub PathBuf);
 
 impl Drop for Scratch {
     fn drop(&mut self) {
@@ -295,6 +295,7 @@ mod tests {
                 },
             ],
             extras_max_tenths: None,
+            scenarios: &[],
         };
         assert!(unchecked_tasks(&lab, &["line::tests::octants"]).is_empty());
         let missed = unchecked_tasks(&lab, &["integer", "something_else"]);
