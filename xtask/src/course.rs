@@ -439,14 +439,14 @@ pub const LABS: &[Lab] = &[
             },
             Scenario {
                 name: "time",
-                shows: "Extra (T): vertex colours changed by the time, after 1.5 s (orange, \
-                        purple, cyan and white clicks: a pure colour's phase is a whole turn).",
+                shows: "Extra (T): the main picture's red, green and blue clicks with the \
+                        colours changed by the time, after 1.5 s (each channel swings between 0 \
+                        and 1 from its own value, so the vertices stay different).",
                 args: &[
                     "--size",
                     "640x480",
                     "--input",
-                    "key t; key 7; click 80 400; click 200 120; key 8; click 320 400; key 5; \
-                     click 440 120; key 9; click 560 400; frames 90",
+                    concat!("key t; ", v3_clicks!(), "; frames 90"),
                 ],
             },
             Scenario {

@@ -317,19 +317,20 @@ fn thick_black_lines_join_the_points_in_order() {
 }
 
 /// What triangles.vert makes of a vertex colour at time `t` with T on, written out here:
-/// 0.5 + 0.5 cos(t (1, 1.3, 1.7) + 2 pi c) per channel.
+/// 0.5 + 0.5 cos(t (1, 1.3, 1.7) + acos(2c - 1)) per channel, which is c at t = 0.
 fn animated(c: Vec3, t: f32) -> Vec3 {
     let speed = [1.0f64, 1.3, 1.7];
     let channel = |k: usize| {
-        (0.5 + 0.5 * (f64::from(t) * speed[k] + std::f64::consts::TAU * f64::from(c[k])).cos())
-            as f32
+        let phase = (2.0 * f64::from(c[k]) - 1.0).acos();
+        (0.5 + 0.5 * (f64::from(t) * speed[k] + phase).cos()) as f32
     };
     Vec3::new(channel(0), channel(1), channel(2))
 }
 
 /// Key T: at two times (the `u_time` the frame was drawn with is the run's clock), the solid red
 /// triangle's centroid has the shader's formula applied to red, and triangle 1's centroid (two
-/// red vertices, one green) the mean of the formula applied to its vertices; T off brings the
+/// red vertices, one green) the mean of the formula applied to its vertices. Vertices of
+/// different colours stay different: the two triangles never look alike. T off brings the
 /// clicked colours back.
 #[test]
 fn key_t_cycles_vertex_colours_by_the_time() {
@@ -352,7 +353,17 @@ fn key_t_cycles_vertex_colours_by_the_time() {
                 "t = {t}: triangle {i} {got:?}, expected {want}"
             );
         }
-        seen.push(color_at(&run, d.centroid(0).unwrap()));
+        let (solid, mixed) = (
+            color_at(&run, d.centroid(0).unwrap()),
+            color_at(&run, d.centroid(1).unwrap()),
+        );
+        // One green vertex in three: at these two times the formula puts them 73 and 20 apart
+        // in red.
+        assert!(
+            !near(solid, mixed, 8),
+            "t = {t}: red and green vertices cycle alike ({solid:?}, {mixed:?})"
+        );
+        seen.push(solid);
     }
     // The two times are far enough apart to tell the formula from a constant.
     assert!(!near(seen[0], seen[1], 20), "{seen:?}");
