@@ -1075,14 +1075,23 @@ pub fn points(tenths: u32) -> String {
 }
 
 /// The section of the teacher's README that starts with the heading `heading`, up to the next
-/// heading of the same level.
+/// heading of the same level or the first of its subsections titled "For teachers...": those say
+/// what only the teacher does (packing a lab), and the student's copy must not tell it.
 fn section<'a>(readme: &'a str, heading: &str) -> Option<&'a str> {
     let start = readme.find(&format!("\n{heading}\n"))? + 1;
     let level = heading.split(' ').next().unwrap_or("##");
-    let rest = &readme[start + heading.len()..];
-    let end = rest
-        .find(&format!("\n{level} "))
-        .map_or(readme.len(), |i| start + heading.len() + i + 1);
+    let mut end = start + heading.len();
+    for line in readme[end..].split_inclusive('\n') {
+        let (hashes, title) = line.split_once(' ').unwrap_or(("", ""));
+        let is_heading = !hashes.is_empty() && hashes.bytes().all(|b| b == b'#');
+        if is_heading
+            && (hashes == level
+                || (hashes.len() > level.len() && title.starts_with("For teachers")))
+        {
+            break;
+        }
+        end += line.len();
+    }
     Some(&readme[start..end])
 }
 
@@ -1209,5 +1218,43 @@ mod tests {
         assert!(readme.contains("- `crates/vjezba1/src/line.rs:7`: Bresenham (1.2)"));
         assert!(readme.contains("- (0.5 boda) antialiased lines"));
         assert!(readme.contains("together at most 1.0 boda"));
+    }
+
+    #[test]
+    fn a_section_stops_before_its_subsections_for_teachers() {
+        let teacher = "# t\n\n## Prerequisites\n\n- Rust\n\n### Set-up on Windows\n\n1. rustup\n\n\
+                       ### For teachers: packing a lab\n\ncargo xtask dist\n\n\
+                       ### After the teacher's part\n\nz\n\n## Run and test\n\nx\n";
+        assert_eq!(
+            section(teacher, "## Prerequisites"),
+            Some("## Prerequisites\n\n- Rust\n\n### Set-up on Windows\n\n1. rustup\n\n")
+        );
+        // Without a part for teachers: to the next heading of the level, or the end of the file.
+        let plain = "## Prerequisites\n\n- Rust\n\n### Set-up\n\ny\n\n## Run\n\nx\n";
+        assert_eq!(
+            section(&format!("\n{plain}"), "## Run"),
+            Some("## Run\n\nx\n")
+        );
+        assert_eq!(
+            section(&format!("\n{plain}"), "## Prerequisites"),
+            Some("## Prerequisites\n\n- Rust\n\n### Set-up\n\ny\n\n")
+        );
+        assert_eq!(section(plain, "## Missing"), None);
+    }
+
+    #[test]
+    fn the_students_readme_has_the_set_up_but_not_the_teachers_packing() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md");
+        let teacher = std::fs::read_to_string(&path).expect("README.md");
+        let readme = student_readme(&teacher, &[], |_| Vec::new());
+        for kept in [
+            "## Prerequisites",
+            "### Set-up on Windows",
+            "### Set-up on macOS",
+        ] {
+            assert!(readme.contains(kept), "{kept} is missing:\n{readme}");
+        }
+        assert!(!readme.contains("For teachers"), "{readme}");
+        assert!(!readme.contains("cargo xtask dist"), "{readme}");
     }
 }

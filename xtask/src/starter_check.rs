@@ -54,8 +54,11 @@ fn tree(dir: &Path) -> Result<BTreeMap<PathBuf, Vec<u8>>> {
     Ok(files)
 }
 
-fn cargo_in(dir: &Path, target: &Path) -> Command {
-    let mut c = Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
+/// Cargo in the workspace `dir`, building into `target`: the starter's and the grader's
+/// workspaces each need a target of their own (see `run`). The caller adds what else its builds
+/// need in the environment.
+pub fn cargo_in(dir: &Path, target: &Path) -> Command {
+    let mut c = crate::cargo();
     // The assets beside the sources, not the ones compiled into the last irg-core built there.
     c.current_dir(dir)
         .env("CARGO_TARGET_DIR", target)
@@ -69,21 +72,19 @@ fn checked(mut command: Command, what: &str) -> Result<Output> {
         .with_context(|| format!("cannot run {what}"))?;
     if !output.status.success() {
         bail!(
-            "{what} failed ({}):\n{}{}",
+            "{what} failed ({}):\n{}\n{}",
             output.status,
-            tail(&output.stdout),
-            tail(&output.stderr)
+            last_lines(&String::from_utf8_lossy(&output.stdout), 60),
+            last_lines(&String::from_utf8_lossy(&output.stderr), 60)
         );
     }
     Ok(output)
 }
 
-/// The last 60 lines of a program's output.
-fn tail(bytes: &[u8]) -> String {
-    let text = String::from_utf8_lossy(bytes);
+/// The last `n` lines of a program's output, where what went wrong is; also the grader's.
+pub fn last_lines(text: &str, n: usize) -> String {
     let lines: Vec<&str> = text.lines().collect();
-    let start = lines.len().saturating_sub(60);
-    lines[start..].iter().map(|l| format!("{l}\n")).collect()
+    lines[lines.len().saturating_sub(n)..].join("\n")
 }
 
 /// `test NAME ... ok|FAILED` lines of libtest's output, as (name, passed).
@@ -301,6 +302,13 @@ mod tests {
         let missed = unchecked_tasks(&lab, &["integer", "something_else"]);
         assert_eq!(missed.len(), 1);
         assert!(missed[0].contains("required task \"lines\""), "{missed:?}");
+    }
+
+    #[test]
+    fn last_lines_keeps_the_end() {
+        assert_eq!(last_lines("a\nb\r\nc\n", 2), "b\nc");
+        assert_eq!(last_lines("a\nb", 5), "a\nb");
+        assert_eq!(last_lines("", 3), "");
     }
 
     #[test]

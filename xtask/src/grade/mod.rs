@@ -23,7 +23,7 @@ use anyhow::{bail, Context, Result};
 
 use crate::course::{Lab, Scenario, Task, LABS};
 use crate::scenario;
-use crate::starter_check::Scratch;
+use crate::starter_check::{cargo_in, last_lines, Scratch};
 use submission::Found;
 
 /// The reference's folder in the output; a student of that name is refused.
@@ -321,11 +321,9 @@ struct Made {
 
 impl Job<'_> {
     fn cargo(&self) -> Command {
-        let mut c = Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()));
-        c.current_dir(&self.work)
-            .env("CARGO_TARGET_DIR", &self.target)
-            .env("IRG_ASSETS", &self.work)
-            .env_remove("RUSTFLAGS");
+        let mut c = cargo_in(&self.work, &self.target);
+        // The teacher's own flags (`-D warnings`, say) would fail a hand-in that only warns.
+        c.env_remove("RUSTFLAGS");
         c
     }
 
@@ -581,11 +579,6 @@ fn failure_message(name: &str, ran: &limited::Ran, limit: Duration) -> String {
         ran.ending(limit),
         last_lines(&ran.stderr.text(), 12)
     )
-}
-
-fn last_lines(text: &str, n: usize) -> String {
-    let lines: Vec<&str> = text.lines().collect();
-    lines[lines.len().saturating_sub(n)..].join("\n")
 }
 
 fn lock<T>(mutex: &Mutex<T>) -> MutexGuard<'_, T> {
