@@ -43,9 +43,6 @@ jobs:
     name: Windows (MSVC)
     runs-on: windows-latest
     timeout-minutes: 120
-    env:
-      # The runner has no OpenGL 3.3 (no GPU, and Windows brings only OpenGL 1.1 without a driver).
-      IRG_SKIP_GL: 1
     defaults:
       run:
         shell: pwsh
@@ -64,8 +61,18 @@ jobs:
           rustup default stable
       - name: Build every binary
         run: cargo build --workspace --all-targets --locked
-      - name: Test
-        run: cargo test --workspace --locked
+      # A runner without a GPU has only Windows' OpenGL 1.1: then the GL tests are skipped, with a
+      # warning on the run's page, and every other test runs.
+      - name: Test (GL tests where the runner has OpenGL 3.3)
+        run: |
+          cargo xtask doctor
+          cargo run -q -p primjer-opengl -- --headless --frames 1
+          if ($LASTEXITCODE -ne 0) {
+            Write-Output "::warning::no headless OpenGL 3.3 on this runner (the lines above say why): GL tests skipped with IRG_SKIP_GL=1"
+            $env:IRG_SKIP_GL = '1'
+          }
+          cargo test --workspace --locked
+          if ($LASTEXITCODE -ne 0) { exit 1 }
       - name: cargo xtask dist, run from another folder
         run: |
           cargo xtask dist primjer-assimp
@@ -88,9 +95,6 @@ jobs:
     name: macOS (Apple Silicon, x86_64 toolchain under Rosetta 2)
     runs-on: macos-latest
     timeout-minutes: 120
-    env:
-      # Headless rendering needs EGL, which macOS does not have.
-      IRG_SKIP_GL: 1
     defaults:
       run:
         working-directory: Ivana Horvat-Šimić/irglab-rs
@@ -106,8 +110,16 @@ jobs:
           rustc -vV | grep '^host: x86_64-apple-darwin$'
       - name: Build every binary
         run: cargo build --workspace --all-targets --locked
-      - name: Test
-        run: cargo test --workspace --locked
+      # Headless runs and GL tests go through CGL (no window). A runner whose virtual GPU offers no
+      # OpenGL 3.3 skips the GL tests, with a warning on the run's page; every other test runs.
+      - name: Test (GL tests through CGL where the runner has OpenGL 3.3)
+        run: |
+          cargo xtask doctor
+          if ! cargo run -q -p primjer-opengl -- --headless --frames 1; then
+            echo "::warning::no headless OpenGL 3.3 through CGL on this runner (the lines above say why): GL tests skipped with IRG_SKIP_GL=1"
+            export IRG_SKIP_GL=1
+          fi
+          cargo test --workspace --locked
       - name: cargo xtask dist, run from another folder
         run: |
           cargo xtask dist primjer-assimp

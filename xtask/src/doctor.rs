@@ -219,7 +219,14 @@ pub fn run(root: &Path) -> Result<()> {
         .join(format!("primjer-opengl{}", std::env::consts::EXE_SUFFIX));
     println!("== OpenGL, headless (tests and --headless) ==");
     let headless = ["--headless", "--frames", "1"];
-    for (path, value) in [("EGL device", "egl"), ("invisible window", "window")] {
+    // irg-core's `HeadlessPath::DEFAULT`: macOS has CGL only (no EGL, and winit's event loop is
+    // the main thread's alone, which tests never are).
+    let paths: &[(&str, &str)] = if cfg!(target_os = "macos") {
+        &[("CGL context", "cgl")]
+    } else {
+        &[("EGL device", "egl"), ("invisible window", "window")]
+    };
+    for &(path, value) in paths {
         print!("  {path} ({HEADLESS_ENV}={value}): ");
         match gl_probe(&exe, &headless, Some(value)) {
             Ok(line) => println!("{line}"),
@@ -229,6 +236,7 @@ pub fn run(root: &Path) -> Result<()> {
     let set = std::env::var(HEADLESS_ENV).ok().filter(|v| !v.is_empty());
     let how = match &set {
         Some(value) => format!("{HEADLESS_ENV}={value} is set"),
+        None if cfg!(target_os = "macos") => format!("{HEADLESS_ENV} unset: a CGL context"),
         None => format!("{HEADLESS_ENV} unset: the EGL device, else an invisible window"),
     };
     match gl_probe(&exe, &headless, None) {

@@ -13,7 +13,7 @@ use super::script::{parse_script, Step};
 pub struct Args {
     /// Model file for the 3D exercises (any format assimp reads); each exercise has a default.
     pub model: Option<PathBuf>,
-    /// Render into an offscreen framebuffer (EGL); no display needed.
+    /// Render into an offscreen framebuffer (EGL, CGL or an invisible window); no window shown.
     #[arg(long)]
     pub headless: bool,
     /// Window size in logical pixels (headless: the picture's pixels), e.g. 900x600 (default: the exercise's own).

@@ -1,10 +1,13 @@
 //! The headless runner: an OpenGL 3.3 core context that shows nothing, an offscreen framebuffer,
-//! and a fixed time step. The context comes from an EGL device (surfaceless; Mesa's llvmpipe on a
-//! machine without a GPU) or, where that fails, from an invisible window (`window::hidden`: WGL,
-//! CGL, GLX or EGL); `IRG_HEADLESS` forces one path. Either way every frame goes into the same
-//! offscreen framebuffer, so pictures do not depend on the path.
+//! and a fixed time step. The context comes from a windowless API (a surfaceless context on an
+//! EGL device, Mesa's llvmpipe on a machine without a GPU; CGL on macOS) or, where that fails,
+//! from an invisible window (`window::hidden`: WGL, GLX or EGL); `IRG_HEADLESS` forces one path.
+//! Every path renders into the same offscreen framebuffer, so pictures do not depend on it.
 
-use std::ffi::OsStr;
+#[cfg(target_os = "macos")]
+mod cgl;
+
+use std::ffi::{c_void, CStr, OsStr};
 use std::path::Path;
 use std::rc::Rc;
 
@@ -23,33 +26,55 @@ use crate::input::Input;
 /// The fixed time step of headless runs, so animations and camera flights are reproducible.
 pub const HEADLESS_DT: f32 = 1.0 / 60.0;
 
-/// The environment variable that forces a headless path: `egl` or `window`; unset (or empty)
-/// tries the EGL device first and the invisible window after it.
+/// The environment variable that forces a headless path: `egl`, `cgl` or `window`; unset (or
+/// empty) tries [`HeadlessPath::DEFAULT`].
 pub const HEADLESS_ENV: &str = "IRG_HEADLESS";
 
 /// Where a headless context comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum HeadlessPath {
-    /// A surfaceless context on an EGL device.
+    /// A surfaceless context on an EGL device (Linux, and Windows where a driver has EGL).
     Egl,
+    /// A CGL context without a drawable (macOS).
+    Cgl,
     /// A context current on an invisible window.
     Window,
 }
 
 impl HeadlessPath {
+    /// The paths tried when [`HEADLESS_ENV`] is unset, in order. macOS has no EGL, and there the
+    /// invisible window cannot serve tests (winit's event loop is the main thread's alone), so
+    /// CGL is its only path.
+    pub const DEFAULT: &'static [HeadlessPath] = if cfg!(target_os = "macos") {
+        &[HeadlessPath::Cgl]
+    } else {
+        &[HeadlessPath::Egl, HeadlessPath::Window]
+    };
+
     /// The paths a value of [`HEADLESS_ENV`] asks for, in the order they are tried.
     pub fn requested(value: Option<&OsStr>) -> Result<&'static [HeadlessPath], StartError> {
         match value.map(OsStr::to_str) {
-            None | Some(Some("")) => Ok(&[HeadlessPath::Egl, HeadlessPath::Window]),
+            None | Some(Some("")) => Ok(Self::DEFAULT),
             Some(Some("egl")) => Ok(&[HeadlessPath::Egl]),
+            Some(Some("cgl")) => Ok(&[HeadlessPath::Cgl]),
             Some(Some("window")) => Ok(&[HeadlessPath::Window]),
             Some(_) => Err(StartError::Environment {
                 name: HEADLESS_ENV,
                 value: value
                     .map(|v| v.to_string_lossy().into_owned())
                     .unwrap_or_default(),
-                expected: "`egl`, `window`, or unset (the EGL device, then an invisible window)",
+                expected: "`egl`, `cgl` (macOS), `window`, or unset (CGL on macOS; elsewhere \
+                           the EGL device, then an invisible window)",
             }),
+        }
+    }
+
+    /// The value of [`HEADLESS_ENV`] that forces this path.
+    pub fn name(self) -> &'static str {
+        match self {
+            HeadlessPath::Egl => "egl",
+            HeadlessPath::Cgl => "cgl",
+            HeadlessPath::Window => "window",
         }
     }
 
@@ -57,6 +82,7 @@ impl HeadlessPath {
     pub fn describe(self) -> &'static str {
         match self {
             HeadlessPath::Egl => "EGL device",
+            HeadlessPath::Cgl => "CGL context",
             HeadlessPath::Window => "invisible window",
         }
     }
@@ -70,6 +96,10 @@ fn no_context(forced: bool, failures: &[(HeadlessPath, String)]) -> StartError {
         [HeadlessPath::Egl] => {
             "the EGL path needs libEGL and Mesa: apt-get install libegl1 libegl-mesa0 libgl1-mesa-dri"
         }
+        [HeadlessPath::Cgl] if cfg!(target_os = "macos") => {
+            "CGL comes with macOS (OpenGL 4.1 core); a virtual machine may have no OpenGL renderer"
+        }
+        [HeadlessPath::Cgl] => "CGL is macOS' only: unset IRG_HEADLESS, or set it to egl or window",
         [HeadlessPath::Window] => {
             "the window path needs a display: run it in a desktop session or under `xvfb-run -a`"
         }
@@ -82,11 +112,7 @@ fn no_context(forced: bool, failures: &[(HeadlessPath, String)]) -> StartError {
     let what = if forced {
         format!(
             "cannot create a headless OpenGL 3.3 core context ({HEADLESS_ENV}={})",
-            if tried == [HeadlessPath::Egl] {
-                "egl"
-            } else {
-                "window"
-            }
+            tried[0].name()
         )
     } else {
         "cannot create a headless OpenGL 3.3 core context".to_string()
@@ -109,22 +135,49 @@ pub struct HeadlessGl {
     keep: KeepAlive,
 }
 
-/// What the glow context needs alive. Field order is drop order: the context goes before the
-/// hidden window's surface and window, the display last.
-struct KeepAlive {
-    _context: PossiblyCurrentContext,
-    _window: Option<HiddenWindow>,
-    display: Display,
+/// What the glow context needs alive.
+// One per headless run, so the size of the glutin variant beside CGL's pointer costs nothing.
+#[allow(clippy::large_enum_variant)]
+enum KeepAlive {
+    /// A glutin context. Field order is drop order: the context goes before the hidden window's
+    /// surface and window, the display last.
+    Glutin {
+        _context: PossiblyCurrentContext,
+        _window: Option<HiddenWindow>,
+        display: Display,
+    },
+    /// A CGL context of its own.
+    #[cfg(target_os = "macos")]
+    Cgl(cgl::Context),
 }
 
-/// A made context: the context, the hidden window when there is one, and the display.
-type KeepAliveParts = (PossiblyCurrentContext, Option<HiddenWindow>, Display);
+impl KeepAlive {
+    fn get_proc_address(&self, name: &CStr) -> *const c_void {
+        match self {
+            KeepAlive::Glutin { display, .. } => display.get_proc_address(name),
+            #[cfg(target_os = "macos")]
+            KeepAlive::Cgl(context) => context.get_proc_address(name),
+        }
+    }
 
-/// Loads GL for the context current on this thread through `display` and checks that it is
-/// OpenGL 3.3 core; `Err` says what it is instead.
-fn checked_gl(display: &Display) -> Result<(glow::Context, GlInfo), String> {
-    // SAFETY: the context is current on this thread; symbols come from its own display.
-    let gl = unsafe { glow::Context::from_loader_function_cstr(|s| display.get_proc_address(s)) };
+    /// The API and its version, for the log.
+    fn version_string(&self) -> String {
+        match self {
+            KeepAlive::Glutin { display, .. } => display.version_string(),
+            #[cfg(target_os = "macos")]
+            KeepAlive::Cgl(_) => "Apple CGL".to_string(),
+        }
+    }
+}
+
+/// A made context that is current on this thread, with GL loaded and what it offers.
+type Made = (KeepAlive, glow::Context, GlInfo);
+
+/// Loads GL for the context current on this thread and checks that it is OpenGL 3.3 core; `Err`
+/// says what it is instead.
+fn checked_gl(keep: KeepAlive) -> Result<Made, String> {
+    // SAFETY: the context is current on this thread; symbols come from its own API.
+    let gl = unsafe { glow::Context::from_loader_function_cstr(|s| keep.get_proc_address(s)) };
     let info = GlInfo::query(&gl);
     if !info.meets_requirement() {
         return Err(format!(
@@ -132,7 +185,7 @@ fn checked_gl(display: &Display) -> Result<(glow::Context, GlInfo), String> {
             info.version, info.renderer
         ));
     }
-    Ok((gl, info))
+    Ok((keep, gl, info))
 }
 
 impl HeadlessGl {
@@ -144,25 +197,24 @@ impl HeadlessGl {
         for &path in paths {
             let made = match path {
                 HeadlessPath::Egl => egl_device::context(),
+                HeadlessPath::Cgl => cgl_context(),
                 HeadlessPath::Window => hidden::open().and_then(|(window, context, display)| {
-                    let (gl, info) = checked_gl(&display)?;
-                    Ok(((context, Some(window), display), gl, info))
+                    checked_gl(KeepAlive::Glutin {
+                        _context: context,
+                        _window: Some(window),
+                        display,
+                    })
                 }),
             };
             match made {
-                Ok(((context, window, display), gl, info)) => {
+                Ok((keep, gl, info)) => {
                     log::info!(
                         "OpenGL {} on {} (headless: {}, {})",
                         info.version,
                         info.renderer,
                         path.describe(),
-                        display.version_string()
+                        keep.version_string()
                     );
-                    let keep = KeepAlive {
-                        _context: context,
-                        _window: window,
-                        display,
-                    };
                     return Ok(HeadlessGl { gl, keep });
                 }
                 Err(reason) => {
@@ -183,7 +235,7 @@ mod egl_device {
     use glutin::context::{ContextApi, ContextAttributesBuilder, GlProfile, Version};
     use glutin::display::GlDisplay;
 
-    use super::{checked_gl, GlInfo, KeepAliveParts, PossiblyCurrentContext};
+    use super::{checked_gl, KeepAlive, Made, PossiblyCurrentContext};
 
     /// Why one EGL device gave no context.
     #[derive(Debug, thiserror::Error)]
@@ -199,15 +251,15 @@ mod egl_device {
     }
 
     /// A context current on this thread on the first device that gives OpenGL 3.3 core.
-    pub(super) fn context() -> Result<(KeepAliveParts, glow::Context, GlInfo), String> {
+    pub(super) fn context() -> Result<Made, String> {
         let devices: Vec<Device> = Device::query_devices()
             .map_err(|e| format!("no EGL device could be listed: {e}"))?
             .collect();
         let mut last_error = DeviceError::NoDevice;
         for device in &devices {
             match on_device(device) {
-                Ok(parts) => match checked_gl(&parts.2) {
-                    Ok((gl, info)) => return Ok((parts, gl, info)),
+                Ok(keep) => match checked_gl(keep) {
+                    Ok(made) => return Ok(made),
                     Err(reason) => {
                         log::debug!("EGL device {:?}: {reason}", device.name());
                         last_error = DeviceError::TooOld(reason);
@@ -222,7 +274,7 @@ mod egl_device {
         Err(last_error.to_string())
     }
 
-    fn on_device(device: &Device) -> Result<KeepAliveParts, DeviceError> {
+    fn on_device(device: &Device) -> Result<KeepAlive, DeviceError> {
         // SAFETY: no native display is passed, which `with_device` allows.
         let display = unsafe { Display::with_device(device, None) }?;
         let template = ConfigTemplateBuilder::new()
@@ -241,21 +293,32 @@ mod egl_device {
         // SAFETY: the config belongs to the display.
         let context =
             unsafe { display.create_context(&config, &attributes) }?.make_current_surfaceless()?;
-        Ok((
-            PossiblyCurrentContext::Egl(context),
-            None,
-            glutin::display::Display::Egl(display),
-        ))
+        Ok(KeepAlive::Glutin {
+            _context: PossiblyCurrentContext::Egl(context),
+            _window: None,
+            display: glutin::display::Display::Egl(display),
+        })
     }
 }
 
-/// The EGL path on macOS, which has no EGL: it always fails, and the invisible window is tried.
+/// The EGL path on macOS, which has no EGL.
 #[cfg(target_vendor = "apple")]
 mod egl_device {
-    pub(super) fn context() -> Result<(super::KeepAliveParts, glow::Context, super::GlInfo), String>
-    {
-        Err("macOS has no EGL".into())
+    pub(super) fn context() -> Result<super::Made, String> {
+        Err("macOS has no EGL: its windowless path is CGL (IRG_HEADLESS=cgl)".into())
     }
+}
+
+/// The CGL path: macOS' own windowless context.
+#[cfg(target_os = "macos")]
+fn cgl_context() -> Result<Made, String> {
+    checked_gl(KeepAlive::Cgl(cgl::Context::new()?))
+}
+
+/// The CGL path elsewhere: CGL is macOS'.
+#[cfg(not(target_os = "macos"))]
+fn cgl_context() -> Result<Made, String> {
+    Err("CGL is macOS' OpenGL API; here the windowless path is the EGL device".into())
 }
 
 /// One headless run of an exercise: the context, the offscreen target, the exercise and its `Ctx`.
@@ -336,7 +399,7 @@ impl<E: Exercise> HeadlessRun<E> {
     /// The address of the GL function `name` on this run's context (null when the driver lacks
     /// it), for tests that need an entry point glow does not wrap, such as `glIsVertexArray`.
     pub fn gl_proc_address(&self, name: &std::ffi::CStr) -> *const std::ffi::c_void {
-        self.keep.display.get_proc_address(name)
+        self.keep.get_proc_address(name)
     }
 
     /// Frames rendered so far.
@@ -496,23 +559,46 @@ pub(crate) fn run_to_end<E: Exercise>(options: RunOptions) -> anyhow::Result<()>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use HeadlessPath::{Egl, Window};
+    use HeadlessPath::{Cgl, Egl, Window};
 
     #[test]
     fn irg_headless_picks_the_paths_and_a_typo_is_an_error() {
         let paths = |v: Option<&str>| HeadlessPath::requested(v.map(OsStr::new));
-        assert_eq!(paths(None).ok(), Some(&[Egl, Window][..]));
-        assert_eq!(paths(Some("")).ok(), Some(&[Egl, Window][..]));
+        let default: &[HeadlessPath] = if cfg!(target_os = "macos") {
+            &[Cgl]
+        } else {
+            &[Egl, Window]
+        };
+        assert_eq!(paths(None).ok(), Some(default));
+        assert_eq!(paths(Some("")).ok(), Some(default));
         assert_eq!(paths(Some("egl")).ok(), Some(&[Egl][..]));
+        assert_eq!(paths(Some("cgl")).ok(), Some(&[Cgl][..]));
         assert_eq!(paths(Some("window")).ok(), Some(&[Window][..]));
+        for path in [Egl, Cgl, Window] {
+            assert_eq!(paths(Some(path.name())).ok(), Some(&[path][..]));
+        }
         for typo in ["EGL", "windows", "glx"] {
             let err = paths(Some(typo)).map(|_| ()).unwrap_err().to_string();
             assert!(
                 err.contains(&format!("IRG_HEADLESS=\"{typo}\""))
-                    && err.contains("`egl`, `window`"),
+                    && err.contains("`egl`, `cgl` (macOS), `window`"),
                 "{err}"
             );
         }
+    }
+
+    /// Off macOS, asking for CGL fails with a reason instead of trying anything.
+    #[cfg(not(target_os = "macos"))]
+    #[test]
+    fn cgl_off_macos_is_a_clear_error() {
+        let err = cgl_context().map(|_| ()).unwrap_err();
+        assert!(err.contains("CGL is macOS'"), "{err}");
+        let forced = no_context(true, &[(Cgl, err)]).to_string();
+        assert!(
+            forced.contains("(IRG_HEADLESS=cgl): CGL context: CGL is macOS'")
+                && forced.contains("unset IRG_HEADLESS, or set it to egl or window"),
+            "{forced}"
+        );
     }
 
     #[test]

@@ -224,7 +224,7 @@ impl<E: Exercise> TestRun<E> {
 /// frame and reads it back.
 ///
 /// Returns `None` only when `IRG_SKIP_GL=1` skips GL tests ([`skip_gl`]). Without a context
-/// (neither an EGL device nor an invisible window gives OpenGL 3.3) the test fails with the reason
+/// (no headless path, `app::HeadlessPath`, gives OpenGL 3.3) the test fails with the reason
 /// ([`fail_without_gl`]); any other failure (the exercise cannot start, a bad script) panics with
 /// the message.
 pub fn run<E: Exercise>(size: Option<(u32, u32)>, script: &str) -> Option<TestRun<E>> {

@@ -1,7 +1,8 @@
 //! Headless OpenGL through an invisible window: for a machine whose EGL gives no surfaceless
-//! context (Windows' WGL, macOS' CGL, a Linux with GLX only), the headless runner makes a window
-//! that is never shown and a context on it (glutin-winit picks the platform's API), and renders
-//! into its offscreen framebuffer exactly as on an EGL device.
+//! context (Windows' WGL, a Linux with GLX only), the headless runner makes a window that is
+//! never shown and a context on it (glutin-winit picks the platform's API), and renders into its
+//! offscreen framebuffer exactly as on an EGL device. Not on macOS: there winit's event loop
+//! must be the main thread's, which tests never are, and CGL needs no window.
 //!
 //! winit allows one event loop per process and creates windows only inside it, while tests ask
 //! for contexts from many threads. So one thread, started by the first request, owns the event
@@ -96,11 +97,19 @@ fn hidden_window() -> Result<(Window, Config), String> {
 
 /// Starts the thread that owns the event loop and returns its proxy once the loop exists.
 fn start_event_loop() -> Result<Mutex<EventLoopProxy<Request>>, String> {
+    if cfg!(target_os = "macos") {
+        // winit would panic on the spawned thread; say why before it does.
+        return Err(
+            "on macOS only the main thread may run winit's event loop, and tests run on \
+                    threads of their own: the headless path there is CGL (IRG_HEADLESS=cgl)"
+                .into(),
+        );
+    }
     let (started, proxy) = mpsc::channel();
     std::thread::Builder::new()
         .name("irg-hidden-windows".into())
         .spawn(move || {
-            // winit panics (macOS) rather than fails when the thread may not own an event loop.
+            // winit panics rather than fails when the thread may not own an event loop.
             let built = std::panic::catch_unwind(|| {
                 let mut builder = EventLoop::<Request>::with_user_event();
                 allow_any_thread(&mut builder);
@@ -135,7 +144,7 @@ fn start_event_loop() -> Result<Mutex<EventLoopProxy<Request>>, String> {
 }
 
 /// Lets the event loop live off the main thread (libtest runs each test on its own thread);
-/// macOS has no such option, so there only the main thread can make the hidden window.
+/// macOS has no such option (`start_event_loop` refuses it there).
 fn allow_any_thread(builder: &mut winit::event_loop::EventLoopBuilder<Request>) {
     #[cfg(all(unix, not(target_vendor = "apple"), not(target_os = "android")))]
     winit::platform::x11::EventLoopBuilderExtX11::with_any_thread(builder, true);
