@@ -466,6 +466,9 @@ pub const LABS: &[Lab] = &[
             required(
                 "the normalised model as a wireframe",
                 &[
+                    "normalize::tests::a_known_box_gets_the_manuals_matrix",
+                    "normalize::tests::a_flat_model_normalises_and_a_point_does_not",
+                    "normalising_a_known_box_gives_the_manuals_matrix_and_bounds",
                     "wireframe_lies_in_the_projected_square_and_spans_it",
                     "keys_m_and_shift_m_show_each_model_normalised",
                 ],

@@ -1,7 +1,8 @@
 //! Mesh preparation against the assimp import it follows: a generated OBJ
 //! of about a million triangles is (a) imported by assimp (`load_model`), then (b) prepared by our
-//! code as `Mesh::new` does before the upload: meshes merged, vertex normals by formula 8.1, lab 4's
-//! normalisation applied to the positions, attributes interleaved. Both are timed in the same run
+//! code as `Mesh::new` does before the upload: meshes merged, vertex normals by formula 8.1,
+//! attributes interleaved. (Lab 4's normalisation, one matrix over the positions, is the lab's own
+//! code, `vjezba4::normalize`, not the template's.) Both are timed in the same run
 //! and the ratio ours / import is printed; the goal is below 25 %. CPU only, no GL.
 //!
 //! Criterion then times the stages of (b) separately, with few samples. Without `--bench` (as
@@ -15,7 +16,7 @@ use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, Criterion, Throughput};
 use irg_core::assets::import::{load_model, MeshData, ModelData};
-use irg_core::geometry::{normalization_matrix, vertex_normals, Aabb};
+use irg_core::geometry::vertex_normals;
 use irg_core::glam::Vec3;
 use irg_core::scene::{interleave, merge_meshes, tangent_frames};
 
@@ -46,26 +47,16 @@ fn write_grid(path: &Path, n: usize) -> std::io::Result<()> {
     out.flush()
 }
 
-/// Our part: what `Mesh::new` (and `Mesh::normalize`) compute on the CPU before the upload.
+/// Our part: what `Mesh::new` computes on the CPU before the upload.
 fn prepare(model: &ModelData) -> Vec<f32> {
-    let mut mesh = merge_meshes(model);
+    let mesh = merge_meshes(model);
     let normals = normals_of(&mesh);
-    normalise(&mut mesh.positions);
     let tangents = tangent_frames(&normals, &mesh.tangents, &mesh.bitangents);
     interleave(&mesh.positions, &normals, &mesh.uvs, &tangents)
 }
 
 fn normals_of(mesh: &MeshData) -> Vec<Vec3> {
     vertex_normals(&mesh.positions, &mesh.indices).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// Lab 4.3: one matrix from the bounding box, applied to every position.
-fn normalise(positions: &mut [Vec3]) {
-    let bounds = Aabb::from_points(positions).unwrap_or_else(|e| panic!("{e}"));
-    let m = normalization_matrix(&bounds).unwrap_or_else(|e| panic!("{e}"));
-    for p in positions {
-        *p = m.transform_point3(*p);
-    }
 }
 
 /// Best of `runs` timings: the least disturbed measurement.
@@ -146,10 +137,6 @@ fn bench_stages(c: &mut Criterion, fx: &Fixture) {
     });
     group.bench_function("vertex_normals", |b| {
         b.iter(|| normals_of(black_box(&merged)))
-    });
-    group.bench_function("normalise", |b| {
-        let mut positions = merged.positions.clone();
-        b.iter(|| normalise(black_box(&mut positions)))
     });
     let frames = tangent_frames(&normals, &merged.tangents, &merged.bitangents);
     group.bench_function("interleave", |b| {

@@ -1,6 +1,6 @@
-//! The scene classes of lab 4 on an offscreen context: `Mesh` loads the manual's cube with outward
-//! faces, normalises a known box to the expected matrix and bounds, re-sends its vertices once per
-//! change, and `Renderer` draws objects sharing a mesh and a shader as one group.
+//! The scene classes on an offscreen context: `Mesh` loads the manual's cube with outward faces and
+//! re-sends its vertices once per change, and `Renderer` draws objects sharing a mesh and a shader
+//! as one group. (Lab 4's normalisation is tested in vjezba4, whose code it is.)
 
 use std::path::PathBuf;
 
@@ -39,44 +39,6 @@ fn resource(name: &str) -> PathBuf {
         .unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// Writes an OBJ of the box `[min, max]` (8 vertices, 12 triangles counter-clockwise from
-/// outside, the layout of the manual's `kocka.obj`) into a fresh temporary folder; the folder goes
-/// when the returned guard is dropped.
-fn write_box(name: &str, min: Vec3, max: Vec3) -> (tempfile::TempDir, PathBuf) {
-    let dir = tempfile::Builder::new()
-        .prefix(&format!("irg-scene-{name}-"))
-        .tempdir()
-        .unwrap();
-    let mut obj = String::new();
-    for (x, y, z) in [
-        (0, 0, 0),
-        (0, 0, 1),
-        (1, 0, 0),
-        (1, 0, 1),
-        (1, 1, 0),
-        (1, 1, 1),
-        (0, 1, 0),
-        (0, 1, 1),
-    ] {
-        let pick = |bit: i32, lo: f32, hi: f32| if bit == 0 { lo } else { hi };
-        obj += &format!(
-            "v {} {} {}\n",
-            pick(x, min.x, max.x),
-            pick(y, min.y, max.y),
-            pick(z, min.z, max.z)
-        );
-    }
-    for f in [
-        "1 3 2", "3 4 2", "3 5 4", "5 6 4", "5 7 6", "7 8 6", "7 1 8", "1 2 8", "1 5 3", "1 7 5",
-        "2 4 6", "2 6 8",
-    ] {
-        obj += &format!("f {f}\n");
-    }
-    let path = dir.path().join(format!("{name}.obj"));
-    std::fs::write(&path, obj).unwrap();
-    (dir, path)
-}
-
 #[test]
 fn kocka_has_eight_vertices_and_twelve_outward_triangles() {
     let Some(run) = start() else { return };
@@ -97,35 +59,6 @@ fn kocka_has_eight_vertices_and_twelve_outward_triangles() {
         assert!(behind < -0.49, "triangle {k} faces inwards: {t:?}");
     }
     drop(mesh);
-    assert_eq!(run.gl_errors(), 0);
-}
-
-#[test]
-fn normalising_a_known_box_gives_the_expected_matrix_and_bounds() {
-    let Some(run) = start() else { return };
-    // Box [2, 6] x [0, 2] x [-1, 0]: centre (4, 1, -0.5), M = 4, so scale 2/M = 0.5.
-    let (dir, path) = write_box("known", Vec3::new(2.0, 0.0, -1.0), Vec3::new(6.0, 2.0, 0.0));
-    let (mut mesh, _) = Mesh::load(run.ctx().gl_rc(), &path).unwrap();
-    let before = mesh.uploads();
-    let m = mesh.normalize().unwrap();
-    let expected =
-        Mat4::from_scale(Vec3::splat(0.5)) * Mat4::from_translation(Vec3::new(-4.0, -1.0, 0.5));
-    assert!(m.abs_diff_eq(expected, 1e-6), "{m} vs {expected}");
-    let b = mesh.bounding_box().unwrap();
-    assert!(
-        b.min.abs_diff_eq(Vec3::new(-1.0, -0.5, -0.25), 1e-6),
-        "{b:?}"
-    );
-    assert!(b.max.abs_diff_eq(Vec3::new(1.0, 0.5, 0.25), 1e-6), "{b:?}");
-    assert_eq!(
-        mesh.uploads(),
-        before + 1,
-        "normalising re-sends the vertices once"
-    );
-    // Normalising again changes nothing: the box already is centred with M = 2.
-    assert!(mesh.normalize().unwrap().abs_diff_eq(Mat4::IDENTITY, 1e-6));
-    drop(mesh);
-    drop(dir);
     assert_eq!(run.gl_errors(), 0);
 }
 

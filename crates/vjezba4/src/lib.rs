@@ -4,14 +4,15 @@
 //!
 //! The plane equation is in [`Plane`] (formulas 4.1 to 4.4), the point tests in
 //! [`classify_point_convex`] and [`point_in_mesh_ray_cast`]; [`ray_triangle`] is the plain
-//! ray/triangle intersection the tests of later labs share. The normalisation itself is the
-//! template's (`Mesh::normalize`).
+//! ray/triangle intersection the tests of later labs share. The normalisation is
+//! [`normalization_matrix`] and [`normalize`], which later labs load their models with.
 //!
 //! The camera is fixed and orthographic, looking down -z at the "basic OpenGL volume" of figure
 //! 4.3 with a 10 % margin, so a normalised body always fits the window and its longest axis (when
 //! it is x or y) spans exactly the square the cube projects to ([`projected_square`]).
 
 mod body;
+mod normalize;
 mod plane;
 
 use std::path::{Path, PathBuf};
@@ -26,6 +27,7 @@ use irg_core::glow::{self, HasContext};
 use irg_core::scene::{Lines, Mesh};
 
 pub use body::{classify_point_convex, planes_of, point_in_mesh_ray_cast, ray_triangle, BodyPoint};
+pub use normalize::{normalization_matrix, normalize};
 pub use plane::Plane;
 
 /// The model shown when none is given on the command line (under `resources/`).
@@ -235,10 +237,7 @@ fn load(ctx: &Ctx, path: &Path, normalise: bool) -> anyhow::Result<Loaded> {
         .with_context(|| format!("cannot load model {}", path.display()))?;
     // Lab 4.3: centre of the bounding box to the origin, then scale by 2/M, as one matrix.
     let normalization = if normalise {
-        Some(
-            mesh.normalize()
-                .with_context(|| format!("cannot normalise {}", path.display()))?,
-        )
+        Some(normalize(&mut mesh).with_context(|| format!("cannot normalise {}", path.display()))?)
     } else {
         None
     };

@@ -1,14 +1,16 @@
 //! vjezba4 on an offscreen context: the normalised wireframe fits the cube's projected square and
 //! fills it along the longest axis, the point tests give the chapter's verdicts, keys switch model,
-//! normalisation and view, and a bad model path is an error.
+//! normalisation and view, a bad model path is an error, and `normalize` moves a known box into
+//! the cube with the manual's matrix.
 
 use std::path::{Path, PathBuf};
 
 use irg_core::app::{HeadlessRun, StartError};
 use irg_core::assets::Assets;
-use irg_core::glam::Vec3;
+use irg_core::glam::{Mat4, Vec3};
+use irg_core::scene::Mesh;
 use irg_core::testing::{self, assert_golden, near, rgb8, Tolerance};
-use vjezba4::{projected_square, BodyPoint, View, Vjezba4, CLEAR, VOLUME_COLOR};
+use vjezba4::{normalize, projected_square, BodyPoint, View, Vjezba4, CLEAR, VOLUME_COLOR};
 
 const SIZE: (u32, u32) = (900, 600);
 
@@ -512,4 +514,75 @@ fn golden_images() {
         assert_golden(name, &run.image, Tolerance::default());
         assert_eq!(run.gl_errors(), 0);
     }
+}
+
+/// Writes an OBJ of the box `[min, max]` (8 vertices, 12 triangles counter-clockwise from
+/// outside, the layout of the manual's `kocka.obj`) into a fresh temporary folder; the folder goes
+/// when the returned guard is dropped.
+fn write_box(name: &str, min: Vec3, max: Vec3) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::Builder::new()
+        .prefix(&format!("vjezba4-{name}-"))
+        .tempdir()
+        .unwrap();
+    let mut obj = String::new();
+    for (x, y, z) in [
+        (0, 0, 0),
+        (0, 0, 1),
+        (1, 0, 0),
+        (1, 0, 1),
+        (1, 1, 0),
+        (1, 1, 1),
+        (0, 1, 0),
+        (0, 1, 1),
+    ] {
+        let pick = |bit: i32, lo: f32, hi: f32| if bit == 0 { lo } else { hi };
+        obj += &format!(
+            "v {} {} {}\n",
+            pick(x, min.x, max.x),
+            pick(y, min.y, max.y),
+            pick(z, min.z, max.z)
+        );
+    }
+    for f in [
+        "1 3 2", "3 4 2", "3 5 4", "5 6 4", "5 7 6", "7 8 6", "7 1 8", "1 2 8", "1 5 3", "1 7 5",
+        "2 4 6", "2 6 8",
+    ] {
+        obj += &format!("f {f}\n");
+    }
+    let path = dir.path().join(format!("{name}.obj"));
+    std::fs::write(&path, obj).unwrap();
+    (dir, path)
+}
+
+#[test]
+fn normalising_a_known_box_gives_the_manuals_matrix_and_bounds() {
+    let Some(run) = testing::run::<Vjezba4>(Some((64, 64)), "") else {
+        return;
+    };
+    // Box [2, 6] x [0, 2] x [-1, 0]: centre (4, 1, -0.5), M = 4, so scale 2/M = 0.5.
+    let (dir, path) = write_box("known", Vec3::new(2.0, 0.0, -1.0), Vec3::new(6.0, 2.0, 0.0));
+    let (mut mesh, _) = Mesh::load(run.ctx().gl_rc(), &path).unwrap();
+    let before = mesh.uploads();
+    let m = normalize(&mut mesh).unwrap();
+    let expected =
+        Mat4::from_scale(Vec3::splat(0.5)) * Mat4::from_translation(Vec3::new(-4.0, -1.0, 0.5));
+    assert!(m.abs_diff_eq(expected, 1e-6), "{m} vs {expected}");
+    let b = mesh.bounding_box().unwrap();
+    assert!(
+        b.min.abs_diff_eq(Vec3::new(-1.0, -0.5, -0.25), 1e-6),
+        "{b:?}"
+    );
+    assert!(b.max.abs_diff_eq(Vec3::new(1.0, 0.5, 0.25), 1e-6), "{b:?}");
+    assert_eq!(
+        mesh.uploads(),
+        before + 1,
+        "normalising re-sends the vertices once"
+    );
+    // Normalising again changes nothing: the box already is centred with M = 2.
+    assert!(normalize(&mut mesh)
+        .unwrap()
+        .abs_diff_eq(Mat4::IDENTITY, 1e-6));
+    drop(mesh);
+    drop(dir);
+    assert_eq!(run.gl_errors(), 0);
 }

@@ -458,7 +458,7 @@ impl Lab5Scene {
 pub fn load_normalised(ctx: &Ctx, path: &Path) -> anyhow::Result<Mesh> {
     let (mut mesh, _) = Mesh::load(ctx.gl_rc(), path)
         .with_context(|| format!("cannot load the model {}", path.display()))?;
-    mesh.normalize()
+    vjezba4::normalize(&mut mesh)
         .with_context(|| format!("cannot normalise {}", path.display()))?;
     Ok(mesh)
 }

@@ -334,8 +334,7 @@ impl Exercise for Vjezba7 {
         let path = ctx.model_path(DEFAULT_MODEL)?;
         let (mut model, _) = Mesh::load(ctx.gl_rc(), &path)
             .with_context(|| format!("loading the reference model {}", path.display()))?;
-        model
-            .normalize()
+        vjezba4::normalize(&mut model)
             .with_context(|| format!("normalising the model {}", path.display()))?;
         let gl = ctx.gl_rc();
         let lines = || Lines::new(gl);

@@ -278,7 +278,7 @@ fn add_model(
 ) -> anyhow::Result<usize> {
     let (mut mesh, material) = Mesh::load(ctx.gl_rc(), path)
         .with_context(|| format!("cannot load the model {}", path.display()))?;
-    mesh.normalize()
+    vjezba4::normalize(&mut mesh)
         .with_context(|| format!("the model {} has no extent", path.display()))?;
     let id = renderer.add_mesh(mesh);
     Ok(renderer.add(Object {

@@ -451,7 +451,7 @@ impl Exercise for Vjezba9 {
         let (mut mesh, data) =
             Mesh::load_with_material(ctx.gl_rc(), &path).with_context(loading)?;
         // Normalised into [-1, 1]^3 as in lab 4.
-        mesh.normalize().with_context(loading)?;
+        vjezba4::normalize(&mut mesh).with_context(loading)?;
         let mut diffuse = data.texture(TextureKind::Diffuse).map(Path::to_path_buf);
         let mut sources = EXTRA_MAPS.map(|extra| MapSource::find(&data, &extra));
         let textures = Textures::load(ctx.gl_rc(), &mut diffuse, &mut sources)?;

@@ -1,7 +1,7 @@
-//! Bounding box and the normalisation of lab 4.3: move the model into the 2x2x2 cube centred at
-//! the origin.
+//! The axis-aligned bounding box: the minima and maxima that lab 4.3's normalisation (vjezba4's
+//! own code) starts from, and what later labs frame their scenes with.
 
-use glam::{Mat4, Vec3};
+use glam::Vec3;
 
 use super::GeometryError;
 
@@ -49,23 +49,6 @@ impl Aabb {
     }
 }
 
-/// The normalisation of lab 4.3: translate by minus the centre, then scale by `2 / M`, where `M` is
-/// the largest extent, so the longest axis spans exactly `[-1, 1]` and the others lie inside it.
-/// The result is `S(2/M) * T(-centre)` (column vectors: the translation acts first), built by glam.
-///
-/// A flat model (zero extent along one or two axes) normalises fine, since only the largest
-/// extent matters.
-///
-/// # Errors
-/// [`GeometryError::ZeroExtent`] when all points coincide: `M = 0` leaves nothing to scale.
-pub fn normalization_matrix(bounds: &Aabb) -> Result<Mat4, GeometryError> {
-    let m = bounds.extent().max_element();
-    if m <= 0.0 {
-        return Err(GeometryError::ZeroExtent);
-    }
-    Ok(Mat4::from_scale(Vec3::splat(2.0 / m)) * Mat4::from_translation(-bounds.centre()))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -85,38 +68,5 @@ mod tests {
             Aabb::from_points(&[Vec3::ZERO, Vec3::new(f32::NAN, 0.0, 0.0)]),
             Err(GeometryError::NonFinite)
         );
-    }
-
-    #[test]
-    fn normalisation_of_a_known_box() {
-        // Box [2, 6] x [0, 2] x [-1, 0]: centre (4, 1, -0.5), M = 4, scale 0.5.
-        let b = Aabb {
-            min: Vec3::new(2.0, 0.0, -1.0),
-            max: Vec3::new(6.0, 2.0, 0.0),
-        };
-        let m = normalization_matrix(&b).unwrap();
-        let expected = Mat4::from_cols_array(&[
-            0.5, 0.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0, 0.5, 0.0, -2.0, -0.5, 0.25, 1.0,
-        ]);
-        assert_eq!(m, expected);
-        let lo = m.transform_point3(b.min);
-        let hi = m.transform_point3(b.max);
-        assert_eq!(lo, Vec3::new(-1.0, -0.5, -0.25));
-        assert_eq!(hi, Vec3::new(1.0, 0.5, 0.25));
-    }
-
-    #[test]
-    fn flat_box_normalises_and_a_point_does_not() {
-        let flat = Aabb {
-            min: Vec3::new(0.0, 3.0, 0.0),
-            max: Vec3::new(10.0, 3.0, 5.0),
-        };
-        let m = normalization_matrix(&flat).unwrap();
-        assert_eq!(m.transform_point3(flat.max), Vec3::new(1.0, 0.0, 0.5));
-        let point = Aabb {
-            min: Vec3::ONE,
-            max: Vec3::ONE,
-        };
-        assert_eq!(normalization_matrix(&point), Err(GeometryError::ZeroExtent));
     }
 }

@@ -1,6 +1,6 @@
-//! Pure-CPU geometry of labs 4 and 8: bounding boxes and normalisation to the 2x2x2 cube,
-//! face and vertex normals. (Lab 4's point-and-body tests are in the vjezba4 crate, lab 6's
-//! back-face tests in vjezba6, lab 7's Bezier curves in vjezba7.)
+//! Pure-CPU geometry of labs 4 and 8: bounding boxes, face and vertex normals. (Lab 4's
+//! normalisation and point-and-body tests are in the vjezba4 crate, lab 6's back-face tests in
+//! vjezba6, lab 7's Bezier curves in vjezba7.)
 //!
 //! Meshes are passed as plain slices, `positions: &[Vec3]` and `indices: &[u32]` with three indices
 //! per triangle, counter-clockwise seen from outside (the convention of lab 4), so the functions
@@ -9,7 +9,7 @@
 mod aabb;
 mod normals;
 
-pub use aabb::{normalization_matrix, Aabb};
+pub use aabb::Aabb;
 pub use normals::{face_normal, vertex_normals};
 
 use glam::Vec3;
@@ -42,7 +42,8 @@ pub enum GeometryError {
     /// An input held NaN or infinity.
     #[error("the input contains NaN or infinity; check the model or the computation producing it")]
     NonFinite,
-    /// Every point coincides, so there is no extent to scale to the 2x2x2 cube.
+    /// Every point coincides, so there is no extent to scale to the 2x2x2 cube (lab 4's
+    /// normalisation, `vjezba4::normalization_matrix`).
     #[error(
         "the bounding box has zero extent on every axis (all points coincide): cannot normalise"
     )]

@@ -1,4 +1,4 @@
-//! A model as one drawable body: CPU arrays (normalised, normals, tangent frames) and a VAO.
+//! A model as one drawable body: CPU arrays (positions, normals, tangent frames) and a VAO.
 use std::path::Path;
 use std::rc::Rc;
 
@@ -7,7 +7,7 @@ use glow::HasContext;
 
 use super::material::Material;
 use crate::assets::import::{load_model, ImportError, MaterialData, MeshData, ModelData};
-use crate::geometry::{normalization_matrix, vertex_normals, Aabb, GeometryError};
+use crate::geometry::{vertex_normals, Aabb, GeometryError};
 use crate::gl::{as_bytes, GlError, GlObject};
 
 /// Floats per interleaved vertex: position 3, normal 3, uv 2, tangent 4 (attribute locations 0, 1,
@@ -277,7 +277,8 @@ impl Mesh {
     }
 
     /// Rewrites the vertices with `m` (normals with its inverse transpose) and refreshes the GPU
-    /// copy. This is how lab 4's normalisation is applied: once, to the data.
+    /// copy. This is how lab 4's normalisation (`vjezba4::normalize`) is applied: once, to the
+    /// data.
     pub fn apply_transform(&mut self, m: Mat4) {
         let normal_matrix = crate::math::normal_matrix(&m);
         let linear = Mat3::from_mat4(m);
@@ -301,14 +302,6 @@ impl Mesh {
                 .extend(t.w * flip);
         }
         self.upload_vertices();
-    }
-
-    /// Normalises the mesh into [-1, 1]^3 as lab 4 asks (centre of the bounding box to the origin,
-    /// longest extent to 2) and returns the matrix that did it.
-    pub fn normalize(&mut self) -> Result<Mat4, MeshError> {
-        let m = normalization_matrix(&self.bounding_box()?)?;
-        self.apply_transform(m);
-        Ok(m)
     }
 
     /// Switches between the file's normals and those computed by formula 8.1 (when the file has
