@@ -154,10 +154,7 @@ pub fn find(top: &Path, lab: &str) -> Result<Found> {
         many => bail!(
             "{} crates named `{lab}` in the submission ({}); hand in one",
             many.len(),
-            many.iter()
-                .map(|p| relative(top, p))
-                .collect::<Vec<_>>()
-                .join(", ")
+            listed(top, many)
         ),
     };
     let shaders: Vec<&PathBuf> = all
@@ -175,13 +172,19 @@ pub fn find(top: &Path, lab: &str) -> Result<Found> {
         many => bail!(
             "{} folders shaders/{lab}/ in the submission ({}); hand in one",
             many.len(),
-            many.iter()
-                .map(|p| relative(top, p))
-                .collect::<Vec<_>>()
-                .join(", ")
+            listed(top, many)
         ),
     };
     Ok(Found { krate, shaders })
+}
+
+/// The paths, relative to `top`, for a message that names several.
+fn listed(top: &Path, paths: &[&PathBuf]) -> String {
+    paths
+        .iter()
+        .map(|p| relative(top, p))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn relative(top: &Path, path: &Path) -> String {
