@@ -1072,6 +1072,15 @@ pub const LABS: &[Lab] = &[
     },
 ];
 
+/// The lab of the table named `name`; the error lists the labs (clap's value parser of every
+/// command that takes a lab).
+pub fn lab(name: &str) -> Result<&'static Lab, String> {
+    LABS.iter().find(|lab| lab.name == name).ok_or_else(|| {
+        let known: Vec<&str> = LABS.iter().map(|l| l.name).collect();
+        format!("`{name}` is not a lab; the labs: {}", known.join(", "))
+    })
+}
+
 /// "0.3", "1.0": tenths of a point as the manual writes them.
 pub fn points(tenths: u32) -> String {
     format!("{}.{}", tenths / 10, tenths % 10)

@@ -206,15 +206,14 @@ pub fn run(root: &Path) -> Result<()> {
         return Ok(());
     }
     println!("== Building primjer-opengl (the smallest program) ==");
-    let built = Command::new(std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into()))
-        .current_dir(root)
+    let built = crate::cargo::cargo(root)
         .args(["build", "-q", "-p", "primjer-opengl"])
         .status();
     if !built.is_ok_and(|s| s.success()) {
         println!("  the build failed (above): the OpenGL checks need it");
         return Ok(());
     }
-    let exe = crate::target_dir(root)
+    let exe = crate::cargo::target_dir(root)
         .join("debug")
         .join(format!("primjer-opengl{}", std::env::consts::EXE_SUFFIX));
     println!("== OpenGL, headless (tests and --headless) ==");

@@ -17,14 +17,19 @@ const GALLERY: &str = "docs/gallery";
 /// A debug build of the heaviest lab renders its scenario in seconds; this only stops a hang.
 const RUN_LIMIT: Duration = Duration::from_secs(300);
 
-pub fn run(root: &Path, args: &[String]) -> Result<()> {
-    let check = match args {
-        [] => false,
-        [flag] if flag == "--check" => true,
-        _ => bail!("usage: cargo xtask gallery [--check]"),
-    };
+/// Arguments of `cargo xtask gallery`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Render into a temporary folder and fail where a picture or the page differs from the
+    /// committed one, instead of rewriting them.
+    #[arg(long)]
+    check: bool,
+}
+
+pub fn run(root: &Path, args: &Args) -> Result<()> {
+    let check = args.check;
     let labs: Vec<&Lab> = LABS.iter().filter(|l| !l.scenarios.is_empty()).collect();
-    build(&labs)?;
+    build(root, &labs)?;
     let gallery = root.join(GALLERY);
     if check {
         let scratch = tempfile::Builder::new()
@@ -71,8 +76,8 @@ fn file_name(lab: &Lab, scenario: &Scenario) -> String {
     format!("{}-{}.png", lab.name, scenario.name)
 }
 
-fn build(labs: &[&Lab]) -> Result<()> {
-    let mut build = crate::cargo();
+fn build(root: &Path, labs: &[&Lab]) -> Result<()> {
+    let mut build = crate::cargo::cargo(root);
     // The selection of CI's build and of `cargo test --workspace`, so their binaries are reused:
     // with `--bins` (or `-p` each) the dev-dependencies no longer unify features, irg-core gets
     // another hash and every lab would be built a second time.
@@ -80,7 +85,7 @@ fn build(labs: &[&Lab]) -> Result<()> {
     if std::env::var_os("CI").is_some() {
         build.arg("--locked");
     }
-    crate::run(build).with_context(|| {
+    crate::cargo::run(build).with_context(|| {
         let names: Vec<&str> = labs.iter().map(|l| l.name).collect();
         format!("building {}", names.join(", "))
     })
@@ -88,7 +93,7 @@ fn build(labs: &[&Lab]) -> Result<()> {
 
 /// Renders every scenario into `out`.
 fn render_all(root: &Path, labs: &[&Lab], out: &Path) -> Result<()> {
-    let debug = crate::target_dir(root).join("debug");
+    let debug = crate::cargo::target_dir(root).join("debug");
     for lab in labs {
         let exe = debug.join(format!("{}{}", lab.name, std::env::consts::EXE_SUFFIX));
         for scenario in lab.scenarios {
@@ -121,7 +126,7 @@ fn render_all(root: &Path, labs: &[&Lab], out: &Path) -> Result<()> {
 /// line each. The pictures of a mismatch and where they differ are kept in
 /// `target/gallery-check/` for a person to look at.
 fn differences(root: &Path, labs: &[&Lab], fresh: &Path, gallery: &Path) -> Result<Vec<String>> {
-    let kept = crate::target_dir(root).join("gallery-check");
+    let kept = crate::cargo::target_dir(root).join("gallery-check");
     if kept.exists() {
         std::fs::remove_dir_all(&kept).with_context(|| format!("clearing {}", kept.display()))?;
     }

@@ -308,41 +308,15 @@ fn teacher_only(path: &str) -> bool {
         .any(|t| path == *t || (t.ends_with('/') && path.starts_with(t)))
 }
 
-/// Options of `cargo xtask starter`.
-struct Options {
+/// Arguments of `cargo xtask starter`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The new (empty) folder to write the starter into.
     out: PathBuf,
-    labs: Vec<&'static Lab>,
-}
-
-fn parse_args(args: &[String]) -> Result<Options> {
-    let mut out = None;
-    let mut labs: Option<Vec<&'static Lab>> = None;
-    let mut args = args.iter();
-    while let Some(arg) = args.next() {
-        match arg.as_str() {
-            "--labs" => {
-                let list = args
-                    .next()
-                    .context("--labs needs a list, e.g. vjezba1,vjezba2")?;
-                let mut chosen = Vec::new();
-                for name in list.split(',').filter(|n| !n.is_empty()) {
-                    let Some(lab) = course::LABS.iter().find(|l| l.name == name) else {
-                        let known: Vec<&str> = course::LABS.iter().map(|l| l.name).collect();
-                        bail!("`{name}` is not a lab (known: {})", known.join(", "));
-                    };
-                    chosen.push(lab);
-                }
-                labs = Some(chosen);
-            }
-            flag if flag.starts_with('-') => bail!("unknown option `{flag}`"),
-            path if out.is_none() => out = Some(PathBuf::from(path)),
-            extra => bail!("one output folder only (also got `{extra}`)"),
-        }
-    }
-    Ok(Options {
-        out: out.context("usage: cargo xtask starter OUT [--labs vjezba1,vjezba2]")?,
-        labs: labs.unwrap_or_else(|| course::LABS.iter().collect()),
-    })
+    /// Only these labs get their solution regions stripped (default: every lab), e.g.
+    /// `--labs vjezba1,vjezba2`; the others ship solved.
+    #[arg(long, value_delimiter = ',', value_parser = course::lab)]
+    labs: Option<Vec<&'static Lab>>,
 }
 
 /// A TODO line of the generated starter, for the student README.
@@ -352,9 +326,13 @@ struct Todo {
     task: String,
 }
 
-pub fn run(root: &Path, args: &[String]) -> Result<()> {
-    let options = parse_args(args)?;
-    let out = &options.out;
+pub fn run(root: &Path, args: &Args) -> Result<()> {
+    let all: Vec<&'static Lab> = course::LABS.iter().collect();
+    generate(root, &args.out, args.labs.as_deref().unwrap_or(&all))
+}
+
+/// Writes the starter into the new folder `out`, with the solution regions of `labs` stripped.
+pub fn generate(root: &Path, out: &Path, labs: &[&'static Lab]) -> Result<()> {
     if out.exists()
         && std::fs::read_dir(out)
             .with_context(|| format!("reading {}", out.display()))?
@@ -363,7 +341,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     {
         bail!("{} is not empty; give a new folder", out.display());
     }
-    let stripped_labs: Vec<&str> = options.labs.iter().map(|l| l.name).collect();
+    let stripped_labs: Vec<&str> = labs.iter().map(|l| l.name).collect();
 
     // Read and check everything before writing anything, so an error leaves no half-made starter.
     let mut outputs: BTreeMap<String, Vec<u8>> = BTreeMap::new();

@@ -6,35 +6,19 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
 use anyhow::{bail, Context, Result};
 
+use crate::cargo::{cargo_in, checked};
 use crate::course::{Lab, LABS};
+use crate::files::Scratch;
 
 /// Clicks of both buttons, a drag, keys that switch the labs' extras, motion: enough to reach the
 /// code of every task, short enough for a few frames.
 const SCRIPT: &str = "frames 1; click 120 120; click 320 200; click 220 320; click 140 300; \
                       rclick 200 200; rclick 210 210; move 260 240; key Space; key 1; key 2; \
                       key A; key C; key W; frames 3";
-
-/// A scratch folder removed when dropped, also when a check fails half-way.
-pub struct Scratch(pub PathBuf);
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn scratch() -> Result<Scratch> {
-    let dir = std::env::temp_dir().join(format!("irg-starter-check-{}", std::process::id()));
-    if dir.exists() {
-        std::fs::remove_dir_all(&dir).with_context(|| format!("clearing {}", dir.display()))?;
-    }
-    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-    Ok(Scratch(dir))
-}
 
 /// Every file below `dir`, relative, with its bytes.
 fn tree(dir: &Path) -> Result<BTreeMap<PathBuf, Vec<u8>>> {
@@ -54,39 +38,6 @@ fn tree(dir: &Path) -> Result<BTreeMap<PathBuf, Vec<u8>>> {
     Ok(files)
 }
 
-/// Cargo in the workspace `dir`, building into `target`: the starter's and the grader's
-/// workspaces each need a target of their own (see `run`). The caller adds what else its builds
-/// need in the environment.
-pub fn cargo_in(dir: &Path, target: &Path) -> Command {
-    let mut c = crate::cargo();
-    // The assets beside the sources, not the ones compiled into the last irg-core built there.
-    c.current_dir(dir)
-        .env("CARGO_TARGET_DIR", target)
-        .env("IRG_ASSETS", dir);
-    c
-}
-
-fn checked(mut command: Command, what: &str) -> Result<Output> {
-    let output = command
-        .output()
-        .with_context(|| format!("cannot run {what}"))?;
-    if !output.status.success() {
-        bail!(
-            "{what} failed ({}):\n{}\n{}",
-            output.status,
-            last_lines(&String::from_utf8_lossy(&output.stdout), 60),
-            last_lines(&String::from_utf8_lossy(&output.stderr), 60)
-        );
-    }
-    Ok(output)
-}
-
-/// The last `n` lines of a program's output, where what went wrong is; also the grader's.
-pub fn last_lines(text: &str, n: usize) -> String {
-    let lines: Vec<&str> = text.lines().collect();
-    lines[lines.len().saturating_sub(n)..].join("\n")
-}
-
 /// `test NAME ... ok|FAILED` lines of libtest's output, as (name, passed).
 fn test_results(stdout: &str) -> Vec<(String, bool)> {
     stdout
@@ -104,10 +55,11 @@ fn test_results(stdout: &str) -> Vec<(String, bool)> {
 }
 
 pub fn run(root: &Path) -> Result<()> {
-    let scratch = scratch()?;
-    let (a, b) = (scratch.0.join("a"), scratch.0.join("b"));
+    let scratch = Scratch::new("irg-starter-check")?;
+    let (a, b) = (scratch.path().join("a"), scratch.path().join("b"));
+    let all: Vec<&'static Lab> = LABS.iter().collect();
     for out in [&a, &b] {
-        crate::starter::run(root, &[out.display().to_string()])?;
+        crate::starter::generate(root, out, &all)?;
     }
     if tree(&a)? != tree(&b)? {
         bail!("two generations of the starter differ");
@@ -117,7 +69,7 @@ pub fn run(root: &Path) -> Result<()> {
     // A target directory of its own: cargo names a workspace member's artifacts by its path
     // relative to the workspace, so the starter's and the solution's crates would share artifacts
     // and an older solution file could be taken as built by the starter's newer ones.
-    let solution_target = crate::target_dir(root);
+    let solution_target = crate::cargo::target_dir(root);
     let target = solution_target.join("starter");
     checked(
         {
@@ -302,13 +254,6 @@ mod tests {
         let missed = unchecked_tasks(&lab, &["integer", "something_else"]);
         assert_eq!(missed.len(), 1);
         assert!(missed[0].contains("required task \"lines\""), "{missed:?}");
-    }
-
-    #[test]
-    fn last_lines_keeps_the_end() {
-        assert_eq!(last_lines("a\nb\r\nc\n", 2), "b\nc");
-        assert_eq!(last_lines("a\nb", 5), "a\nb");
-        assert_eq!(last_lines("", 3), "");
     }
 
     #[test]

@@ -8,8 +8,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, ensure, Context, Result};
 
-use crate::copy_dir;
-use crate::starter_check::Scratch;
+use crate::files::{copy_dir, Scratch};
 
 /// The per-test limit of the check: the slowest lab 1 test takes a few seconds (the grader
 /// prints the reference's slowest), and the endless loop costs this once per test that reaches
@@ -94,10 +93,8 @@ fn lab1_class(root: &Path, dir: &Path) -> Result<Vec<(PathBuf, &'static str)>> {
 
     // The starter, handed in as a zip of the student's whole workspace.
     let starter = dir.join("starter");
-    crate::starter::run(
-        root,
-        &[starter.display().to_string(), "--labs".into(), lab.into()],
-    )?;
+    let lab1 = crate::course::lab(lab).map_err(anyhow::Error::msg)?;
+    crate::starter::generate(root, &starter, &[lab1])?;
     let archive = dir.join("starter.zip");
     zip_folder(&starter, &archive)?;
     std::fs::remove_dir_all(&starter)?;
@@ -215,18 +212,20 @@ fn report(out: &Path, id: &str) -> Result<String> {
 }
 
 fn grade(root: &Path, lab: &str, class: &[PathBuf], out: &Path) -> Result<()> {
-    let mut args: Vec<String> = vec!["--lab".into(), lab.into(), "--out".into()];
+    let mut args: Vec<String> = vec!["grade".into(), "--lab".into(), lab.into(), "--out".into()];
     args.push(out.display().to_string());
     args.extend(["--test-limit".into(), TEST_LIMIT.to_string()]);
     args.extend(class.iter().map(|p| p.display().to_string()));
+    let args = <super::Args as clap::FromArgMatches>::from_arg_matches(
+        &<super::Args as clap::Args>::augment_args(clap::Command::new("grade"))
+            .try_get_matches_from(args)?,
+    )?;
     super::run(root, &args)
 }
 
 pub fn run(root: &Path) -> Result<()> {
-    let scratch =
-        Scratch(std::env::temp_dir().join(format!("irg-grade-check-{}", std::process::id())));
-    let dir = &scratch.0;
-    std::fs::create_dir_all(dir)?;
+    let scratch = Scratch::new("irg-grade-check")?;
+    let dir = scratch.path();
     let class = lab1_class(root, &dir.join("vjezba1"))?;
     let out = dir.join("out1");
     let paths: Vec<PathBuf> = class.iter().map(|(p, _)| p.clone()).collect();

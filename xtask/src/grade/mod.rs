@@ -21,9 +21,10 @@ use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context, Result};
 
-use crate::course::{Lab, Scenario, Task, LABS};
+use crate::cargo::{cargo_in, last_lines, target_dir};
+use crate::course::{Lab, Scenario, Task};
+use crate::files::{copy_dir, Scratch};
 use crate::scenario;
-use crate::starter_check::{cargo_in, last_lines, Scratch};
 use submission::Found;
 
 /// The reference's folder in the output; a student of that name is refused.
@@ -50,70 +51,40 @@ impl Default for Limits {
     }
 }
 
-struct Options {
+/// Arguments of `cargo xtask grade`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The lab the hand-ins are of, e.g. vjezba1.
+    #[arg(long, value_parser = crate::course::lab)]
     lab: &'static Lab,
-    submissions: Vec<PathBuf>,
+    /// Where the reports go (default: target/grades/<lab>/).
+    #[arg(long)]
     out: Option<PathBuf>,
-    jobs: usize,
-    limits: Limits,
+    /// How many hand-ins are graded at a time.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..))]
+    jobs: u16,
+    /// Seconds a hand-in's build may take.
+    #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u64).range(1..))]
+    build_limit: u64,
+    /// Seconds each test (and each scenario's run) may take.
+    #[arg(long, default_value_t = 60, value_parser = clap::value_parser!(u64).range(1..))]
+    test_limit: u64,
+    /// Seconds all of a hand-in's tests may take together.
+    #[arg(long, default_value_t = 600, value_parser = clap::value_parser!(u64).range(1..))]
+    tests_limit: u64,
+    /// The hand-ins: folders or .zip files, each named after its student.
+    #[arg(required = true)]
+    submissions: Vec<PathBuf>,
 }
 
-const USAGE: &str = "usage: cargo xtask grade --lab LAB SUBMISSION... [--out DIR] [--jobs N] \
-                     [--build-limit S] [--test-limit S] [--tests-limit S]";
-
-fn parse_args(args: &[String]) -> Result<Options> {
-    let mut lab = None;
-    let mut out = None;
-    let mut jobs = 1;
-    let mut limits = Limits::default();
-    let mut submissions = Vec::new();
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        let mut value = |what: &str| {
-            it.next()
-                .cloned()
-                .with_context(|| format!("{arg} needs {what}\n{USAGE}"))
-        };
-        let seconds = |text: String| -> Result<Duration> {
-            match text.parse::<u64>() {
-                Ok(s) if s > 0 => Ok(Duration::from_secs(s)),
-                _ => bail!("{arg} takes whole seconds above 0, not `{text}`"),
-            }
-        };
-        match arg.as_str() {
-            "--lab" => {
-                let name = value("a lab, e.g. vjezba1")?;
-                lab = Some(LABS.iter().find(|l| l.name == name).with_context(|| {
-                    let names: Vec<&str> = LABS.iter().map(|l| l.name).collect();
-                    format!("no lab `{name}`; the labs: {}", names.join(", "))
-                })?);
-            }
-            "--out" => out = Some(PathBuf::from(value("a folder")?)),
-            "--jobs" => {
-                let text = value("a number")?;
-                jobs = match text.parse::<usize>() {
-                    Ok(n) if n > 0 => n,
-                    _ => bail!("--jobs takes a number above 0, not `{text}`"),
-                };
-            }
-            "--build-limit" => limits.build = seconds(value("seconds")?)?,
-            "--test-limit" => limits.test = seconds(value("seconds")?)?,
-            "--tests-limit" => limits.tests_total = seconds(value("seconds")?)?,
-            flag if flag.starts_with("--") => bail!("unknown option {flag}\n{USAGE}"),
-            path => submissions.push(PathBuf::from(path)),
+impl Args {
+    fn limits(&self) -> Limits {
+        Limits {
+            build: Duration::from_secs(self.build_limit),
+            test: Duration::from_secs(self.test_limit),
+            tests_total: Duration::from_secs(self.tests_limit),
         }
     }
-    let lab = lab.with_context(|| format!("--lab is required\n{USAGE}"))?;
-    if submissions.is_empty() {
-        bail!("no submissions given\n{USAGE}");
-    }
-    Ok(Options {
-        lab,
-        submissions,
-        out,
-        jobs,
-        limits,
-    })
 }
 
 /// One acceptance test's outcome.
@@ -688,29 +659,19 @@ fn prepare_out(out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))
 }
 
-pub fn run(root: &Path, args: &[String]) -> Result<()> {
-    let options = parse_args(args)?;
+pub fn run(root: &Path, options: &Args) -> Result<()> {
     let lab = options.lab;
-    let target_root = crate::target_dir(root).join("grade");
+    let limits = options.limits();
+    let target_root = target_dir(root).join("grade");
     let out = options
         .out
         .clone()
-        .unwrap_or_else(|| crate::target_dir(root).join("grades").join(lab.name));
+        .unwrap_or_else(|| target_dir(root).join("grades").join(lab.name));
     prepare_out(&out)?;
-    let scratch = Scratch(std::env::temp_dir().join(format!("irg-grade-{}", std::process::id())));
-    if scratch.0.exists() {
-        std::fs::remove_dir_all(&scratch.0)?;
-    }
+    let scratch = Scratch::new("irg-grade")?;
     let course = scratch.0.join("course");
-    crate::starter::run(
-        root,
-        &[
-            course.display().to_string(),
-            "--labs".into(),
-            lab.name.into(),
-        ],
-    )
-    .context("making the grading workspace from the starter")?;
+    crate::starter::generate(root, &course, &[lab])
+        .context("making the grading workspace from the starter")?;
     let entries = entries(lab, &options.submissions, &scratch.0.join("unpacked"));
     let reference = Found {
         krate: root.join("crates").join(lab.name),
@@ -721,19 +682,19 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     let queue = Mutex::new((0..entries.len()).collect::<VecDeque<usize>>());
     let results: Mutex<Vec<Option<Graded>>> = Mutex::new(vec![None; entries.len()]);
     let reference_result: Mutex<Option<Graded>> = Mutex::new(None);
-    let jobs = options.jobs.min(entries.len()).max(1);
+    let jobs = usize::from(options.jobs).min(entries.len()).max(1);
     std::thread::scope(|s| -> Result<()> {
         let mut handles = Vec::new();
         for j in 0..jobs {
             let work = scratch.0.join(format!("job{j}"));
-            crate::copy_dir(&course, &work)?;
+            copy_dir(&course, &work)?;
             let job = Job {
                 lab,
                 course: &course,
                 work,
                 target: target_root.join(format!("job{j}")),
                 out: &out,
-                limits: options.limits,
+                limits,
             };
             let (queue, results, reference_result, entries) =
                 (&queue, &results, &reference_result, &entries);

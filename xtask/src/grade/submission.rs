@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
-use crate::copy_dir;
+use crate::files::copy_dir;
 
 /// The most a zip may unpack to, and the most entries it may hold: a submission is a crate.
 const ZIP_MAX_BYTES: u64 = 256 * 1024 * 1024;
