@@ -18,6 +18,7 @@ use image::{Rgba, RgbaImage};
 
 use crate::app::{parse_script, Exercise, HeadlessRun, StartError, Step};
 
+pub mod grading;
 mod monkey;
 mod soak;
 
@@ -60,6 +61,12 @@ pub fn skip_gl() -> bool {
     if !skip {
         return false;
     }
+    // A skipped test proves nothing, so a grading run has none (the grader's sandbox never sets
+    // the variable; a hand-in that sets it fails here instead of passing).
+    assert!(
+        !grading::active(),
+        "{SKIP_GL_ENV}=1 in a grading run: GL tests are graded, never skipped"
+    );
     // libtest names each test's thread after the test.
     let thread = std::thread::current();
     let test = thread.name().unwrap_or("unnamed thread").to_string();
