@@ -18,6 +18,12 @@ pub fn program() -> PathBuf {
     std::env::var_os("CARGO").map_or_else(|| "cargo".into(), PathBuf::from)
 }
 
+/// The rustc that cargo uses (`RUSTC`), else `rustc` (rustup's proxy picks the toolchain cargo
+/// runs with).
+pub fn rustc() -> PathBuf {
+    std::env::var_os("RUSTC").map_or_else(|| "rustc".into(), PathBuf::from)
+}
+
 /// Cargo in the workspace `root`.
 pub fn cargo(root: &Path) -> Command {
     let mut c = Command::new(program());

@@ -37,6 +37,11 @@ pub struct Task {
     /// The acceptance tests that check it, as libtest names them (`module::test` inside their
     /// test binary).
     pub tests: &'static [&'static str],
+    /// The manual's section of the task, where it is not the lab's (`Lab::section`).
+    pub section: Option<&'static str>,
+    /// Where the student writes it: words of the `// task:` lines of its solution regions (the
+    /// starter's `// TODO(student):` lines), each naming one or more regions.
+    pub todos: &'static [&'static str],
 }
 
 const fn required(what: &'static str, tests: &'static [&'static str]) -> Task {
@@ -44,6 +49,8 @@ const fn required(what: &'static str, tests: &'static [&'static str]) -> Task {
         what,
         tenths: None,
         tests,
+        section: None,
+        todos: &[],
     }
 }
 
@@ -52,6 +59,65 @@ const fn extra(tenths: u32, what: &'static str, tests: &'static [&'static str]) 
         what,
         tenths: Some(tenths),
         tests,
+        section: None,
+        todos: &[],
+    }
+}
+
+impl Task {
+    /// The task written where `todos` says (words of its regions' `// task:` lines).
+    const fn at(self, todos: &'static [&'static str]) -> Task {
+        Task { todos, ..self }
+    }
+
+    /// The task in section `section` of the manual, not the lab's.
+    const fn section(self, section: &'static str) -> Task {
+        Task {
+            section: Some(section),
+            ..self
+        }
+    }
+}
+
+impl Scenario {
+    /// The shell command, run from the workspace root, that renders this scenario of `lab` into
+    /// `png`.
+    pub fn command_line(&self, lab: &Lab, png: &str) -> String {
+        let mut line = format!("cargo run -p {} -- --headless", lab.name);
+        for arg in self.args {
+            line.push(' ');
+            line.push_str(&shell_quote(arg));
+        }
+        line.push_str(" --screenshot ");
+        line.push_str(&shell_quote(png));
+        line
+    }
+}
+
+/// `arg` as a POSIX shell reads it back: bare when it has nothing the shell would interpret.
+fn shell_quote(arg: &str) -> String {
+    let plain = |c: char| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c);
+    if !arg.is_empty() && arg.chars().all(plain) {
+        arg.to_string()
+    } else {
+        format!("'{}'", arg.replace('\'', r"'\''"))
+    }
+}
+
+impl Lab {
+    /// The manual's section of the lab's task: the last parenthesis of its chapter
+    /// ("... (5.2.1, 5.2.3)" gives "5.2.1, 5.2.3").
+    pub fn section(&self) -> &'static str {
+        let chapter = self.chapter;
+        match (chapter.rfind('('), chapter.rfind(')')) {
+            (Some(open), Some(close)) if open < close => &chapter[open + 1..close],
+            _ => chapter,
+        }
+    }
+
+    /// The manual's section of `task` (the lab's unless the task names its own).
+    pub fn section_of(&self, task: &Task) -> &'static str {
+        task.section.unwrap_or_else(|| self.section())
     }
 }
 
@@ -183,21 +249,24 @@ pub const LABS: &[Lab] = &[
                     "clicks_light_exactly_the_bresenham_fragments_in_blue",
                     "line::tests::float_line_in_all_eight_octants_and_axes",
                 ],
-            ),
+            )
+            .at(&["the first click starts a segment", "Bresenham's line with the float decision", "the helpers your Bresenham lines share"]),
             required(
                 "clipping to the centred half window with its green border, toggled by the right button",
                 &[
                     "clipping_draws_the_green_border_and_nothing_blue_outside",
                     "clip::tests::sizes_and_centred_half",
                 ],
-            ),
+            )
+            .at(&["first draw the border of the sub-region", "a right click inverts", "the sub-region of half the window"]),
             extra(
                 2,
                 "line colour by the distance between its end points",
                 &[
                     "line::tests::length_colours",
                 ],
-            ),
+            )
+            .at(&["the colour of a line by the distance"]),
             extra(
                 3,
                 "Bresenham with integer variables only",
@@ -206,7 +275,8 @@ pub const LABS: &[Lab] = &[
                     "integer_bresenham_lights_the_same_fragments",
                     "key_i_switches_to_the_integer_bresenham",
                 ],
-            ),
+            )
+            .at(&["Bresenham's line with integer variables only"]),
             extra(
                 5,
                 "antialiased lines",
@@ -214,7 +284,8 @@ pub const LABS: &[Lab] = &[
                     "line::tests::wu_splits_coverage_between_two_fragments",
                     "antialiasing_blends_each_column_by_the_distance_to_the_ideal_line",
                 ],
-            ),
+            )
+            .at(&["Xiaolin Wu's"]),
             extra(
                 10,
                 "Cohen-Sutherland clipping (book, 8.8)",
@@ -222,7 +293,8 @@ pub const LABS: &[Lab] = &[
                     "clip::tests::cohen_sutherland_known_cases",
                     "key_c_clips_the_endpoints_with_cohen_sutherland",
                 ],
-            ),
+            )
+            .at(&["Cohen-Sutherland clipping of a segment"]),
         ],
         extras_max_tenths: Some(10),
         scenarios: &[
@@ -511,14 +583,16 @@ pub const LABS: &[Lab] = &[
                     "default_view_is_figure_5_2c",
                     "key_r_draws_the_manuals_figure_5_2c_in_a_square",
                 ],
-            ),
+            )
+            .section("5.2.1"),
             required(
                 "the mouse and w/s/a/d/e/q move the camera (5.2.3)",
                 &[
                     "each_key_moves_along_the_manuals_local_axis",
                     "keys_move_and_the_mouse_turns_frame_rate_independently",
                 ],
-            ),
+            )
+            .section("5.2.3"),
             extra(
                 3,
                 "the axes of the global coordinate system",
@@ -1086,101 +1160,6 @@ pub fn points(tenths: u32) -> String {
     format!("{}.{}", tenths / 10, tenths % 10)
 }
 
-/// The section of the teacher's README that starts with the heading `heading`, up to the next
-/// heading of the same level or the first of its subsections titled "For teachers...": those say
-/// what only the teacher does (packing a lab), and the student's copy must not tell it.
-fn section<'a>(readme: &'a str, heading: &str) -> Option<&'a str> {
-    let start = readme.find(&format!("\n{heading}\n"))? + 1;
-    let level = heading.split(' ').next().unwrap_or("##");
-    let mut end = start + heading.len();
-    for line in readme[end..].split_inclusive('\n') {
-        let (hashes, title) = line.split_once(' ').unwrap_or(("", ""));
-        let is_heading = !hashes.is_empty() && hashes.bytes().all(|b| b == b'#');
-        if is_heading
-            && (hashes == level
-                || (hashes.len() > level.len() && title.starts_with("For teachers")))
-        {
-            break;
-        }
-        end += line.len();
-    }
-    Some(&readme[start..end])
-}
-
-/// The README of the student workspace. `todos(lab)` lists a stripped lab's TODO lines as
-/// (`path:line`, task).
-pub fn student_readme(
-    teacher_readme: &str,
-    stripped: &[&str],
-    todos: impl Fn(&str) -> Vec<(String, String)>,
-) -> String {
-    let mut out = String::from(
-        "# irglab-rs: your lab workspace\n\n\
-         The lab template of the course *Interaktivna računalna grafika*, in Rust. Each lab is one \
-         crate under `crates/`; you write the parts marked `// TODO(student):` (Rust in the lab's \
-         crate, GLSL in `shaders/<lab>/`). Everything else (the window, the raster, shaders, \
-         textures, model import, the scene classes) is the template in `crates/irg-core`.\n\n\
-         ## Work on a lab\n\n\
-         ```sh\n\
-         cargo run -p vjezba1            # open the lab's window (F1 lists its controls)\n\
-         cargo test -p vjezba1           # the lab's acceptance tests\n\
-         cargo run -p vjezba1 -- --headless --screenshot out.png   # one frame into a picture\n\
-         ```\n\n\
-         Until you write a part, the program still opens and draws what the template draws, and \
-         the terminal says once what is not written yet (`not written yet: ...`). The tests of a \
-         lab fail until its tasks are done; they are the checks your teacher runs. Replace the \
-         lines between a `// TODO(student):` line and its `// END TODO` with your code (the \
-         `irg_core::missing!` call included), and keep the function signatures: the tests call \
-         them.\n\n",
-    );
-    if let Some(prerequisites) = section(teacher_readme, "## Prerequisites") {
-        out.push_str(prerequisites.trim_end());
-        out.push_str("\n\n");
-    }
-    out.push_str("## The labs\n\n");
-    for lab in LABS {
-        out.push_str(&format!(
-            "### `{}`: {}\n\n{}\n\n",
-            lab.name, lab.chapter, lab.asks
-        ));
-        let extras: Vec<(u32, &str)> = lab
-            .tasks
-            .iter()
-            .filter_map(|t| Some((t.tenths?, t.what)))
-            .collect();
-        if !extras.is_empty() {
-            let cap = lab
-                .extras_max_tenths
-                .map(|m| format!(" (together at most {} boda)", points(m)))
-                .unwrap_or_default();
-            out.push_str(&format!("Extra tasks{cap}:\n\n"));
-            for (tenths, what) in extras {
-                out.push_str(&format!("- ({} boda) {what}\n", points(tenths)));
-            }
-            out.push('\n');
-        }
-        if stripped.contains(&lab.name) {
-            let todos = todos(lab.name);
-            if todos.is_empty() {
-                out.push_str("Nothing to write in this crate.\n\n");
-            } else {
-                out.push_str("Where to write:\n\n");
-                for (place, task) in todos {
-                    out.push_str(&format!("- `{place}`: {task}\n"));
-                }
-                out.push('\n');
-            }
-        } else {
-            out.push_str("This lab comes solved: read it, run it, build on it.\n\n");
-        }
-        out.push_str(&format!(
-            "Controls and details: [`crates/{0}/README.md`](crates/{0}/README.md).\n\n",
-            lab.name
-        ));
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1210,63 +1189,14 @@ mod tests {
     }
 
     #[test]
-    fn the_readme_keeps_the_prerequisites_and_lists_todos() {
-        let teacher = "# t\n\nintro\n\n## Prerequisites\n\n- Rust\n\n## Run and test\n\nx\n";
-        let readme = student_readme(teacher, &["vjezba1"], |lab| {
-            if lab == "vjezba1" {
-                vec![(
-                    "crates/vjezba1/src/line.rs:7".into(),
-                    "Bresenham (1.2)".into(),
-                )]
-            } else {
-                Vec::new()
-            }
-        });
-        assert!(
-            readme.contains("## Prerequisites\n\n- Rust\n\n## The labs"),
-            "{readme}"
-        );
-        assert!(!readme.contains("## Run and test"));
-        assert!(readme.contains("- `crates/vjezba1/src/line.rs:7`: Bresenham (1.2)"));
-        assert!(readme.contains("- (0.5 boda) antialiased lines"));
-        assert!(readme.contains("together at most 1.0 boda"));
-    }
-
-    #[test]
-    fn a_section_stops_before_its_subsections_for_teachers() {
-        let teacher = "# t\n\n## Prerequisites\n\n- Rust\n\n### Set-up on Windows\n\n1. rustup\n\n\
-                       ### For teachers: packing a lab\n\ncargo xtask dist\n\n\
-                       ### After the teacher's part\n\nz\n\n## Run and test\n\nx\n";
+    fn arguments_are_quoted_only_where_the_shell_needs_it() {
+        assert_eq!(shell_quote("480x360"), "480x360");
         assert_eq!(
-            section(teacher, "## Prerequisites"),
-            Some("## Prerequisites\n\n- Rust\n\n### Set-up on Windows\n\n1. rustup\n\n")
+            shell_quote("resources/glava/glava.obj"),
+            "resources/glava/glava.obj"
         );
-        // Without a part for teachers: to the next heading of the level, or the end of the file.
-        let plain = "## Prerequisites\n\n- Rust\n\n### Set-up\n\ny\n\n## Run\n\nx\n";
-        assert_eq!(
-            section(&format!("\n{plain}"), "## Run"),
-            Some("## Run\n\nx\n")
-        );
-        assert_eq!(
-            section(&format!("\n{plain}"), "## Prerequisites"),
-            Some("## Prerequisites\n\n- Rust\n\n### Set-up\n\ny\n\n")
-        );
-        assert_eq!(section(plain, "## Missing"), None);
-    }
-
-    #[test]
-    fn the_students_readme_has_the_set_up_but_not_the_teachers_packing() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md");
-        let teacher = std::fs::read_to_string(&path).expect("README.md");
-        let readme = student_readme(&teacher, &[], |_| Vec::new());
-        for kept in [
-            "## Prerequisites",
-            "### Set-up on Windows",
-            "### Set-up on macOS",
-        ] {
-            assert!(readme.contains(kept), "{kept} is missing:\n{readme}");
-        }
-        assert!(!readme.contains("For teachers"), "{readme}");
-        assert!(!readme.contains("cargo xtask dist"), "{readme}");
+        assert_eq!(shell_quote("key L; click 10 10"), "'key L; click 10 10'");
+        assert_eq!(shell_quote("it's"), r"'it'\''s'");
+        assert_eq!(shell_quote(""), "''");
     }
 }

@@ -205,6 +205,7 @@ pub fn run(root: &Path) -> Result<()> {
     if !missing.is_empty() {
         return Ok(());
     }
+    crate::grade::sandbox::doctor(); // teacher only
     println!("== Building primjer-opengl (the smallest program) ==");
     let built = crate::cargo::cargo(root)
         .args(["build", "-q", "-p", "primjer-opengl"])

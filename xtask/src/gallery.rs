@@ -209,25 +209,9 @@ fn stale_pictures(labs: &[&Lab], gallery: &Path) -> Result<Vec<PathBuf>> {
     Ok(stale)
 }
 
-/// `arg` as a POSIX shell reads it back: bare when it has nothing the shell would interpret.
-fn shell_quote(arg: &str) -> String {
-    let plain = |c: char| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c);
-    if !arg.is_empty() && arg.chars().all(plain) {
-        arg.to_string()
-    } else {
-        format!("'{}'", arg.replace('\'', r"'\''"))
-    }
-}
-
 /// The command that renders `scenario` from the workspace root.
 fn shell_command(lab: &Lab, scenario: &Scenario) -> String {
-    let mut line = format!("cargo run -p {} -- --headless", lab.name);
-    for arg in scenario.args {
-        line.push(' ');
-        line.push_str(&shell_quote(arg));
-    }
-    write!(line, " --screenshot {GALLERY}/{}", file_name(lab, scenario)).ok();
-    line
+    scenario.command_line(lab, &format!("{GALLERY}/{}", file_name(lab, scenario)))
 }
 
 /// `docs/gallery/README.md`.
@@ -265,18 +249,6 @@ fn page(labs: &[&Lab]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn arguments_are_quoted_only_where_the_shell_needs_it() {
-        assert_eq!(shell_quote("480x360"), "480x360");
-        assert_eq!(
-            shell_quote("resources/glava/glava.obj"),
-            "resources/glava/glava.obj"
-        );
-        assert_eq!(shell_quote("key L; click 10 10"), "'key L; click 10 10'");
-        assert_eq!(shell_quote("it's"), r"'it'\''s'");
-        assert_eq!(shell_quote(""), "''");
-    }
 
     /// A windowed program (its `main` calls `irg_core::run`) shows in the gallery; a console
     /// program has no picture to show.

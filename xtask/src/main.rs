@@ -5,6 +5,7 @@
 mod bench;
 mod bless;
 mod cargo;
+mod check;
 mod course;
 mod dist;
 mod doctor;
@@ -12,10 +13,16 @@ mod files;
 mod gallery; // teacher only
 mod gen_resources;
 mod grade; // teacher only
+mod grade_check; // teacher only
+mod handin;
+mod ids;
+mod libtest;
 mod scenario; // teacher only
+mod score;
 mod soak;
 mod starter; // teacher only
-mod starter_check; // teacher only
+mod starter_check;
+mod starter_readme; // teacher only // teacher only
 
 use std::process::ExitCode;
 
@@ -43,6 +50,10 @@ enum Command {
     Bench,
     /// Every 3D lab for 10,000 headless frames; memory, GL objects and errors must stay flat.
     Soak,
+    /// Your lab's acceptance tests, task by task, with the manual's points.
+    Check(check::Args),
+    /// The zip to hand in: your lab crate's src/ and shaders, as the grader takes them.
+    Handin(handin::Args),
     #[command(about = "The students' workspace, generated from this one")] // teacher only
     Starter(starter::Args), // teacher only
     #[command(about = "The starter builds, runs, and fails where work is left")] // teacher only
@@ -52,7 +63,9 @@ enum Command {
     #[command(about = "A class's hand-ins of one lab graded, with reports")] // teacher only
     Grade(grade::Args), // teacher only
     #[command(about = "The grader grades crafted hand-ins as it must")] // teacher only
-    GradeCheck, // teacher only
+    GradeCheck(grade_check::Args), // teacher only
+    #[command(hide = true)] // teacher only
+    Limits(grade::sandbox::LimitsArgs), // teacher only
 }
 
 fn main() -> ExitCode {
@@ -65,11 +78,14 @@ fn main() -> ExitCode {
         Command::Doctor => doctor::run(&root),
         Command::Bench => bench::run(&root),
         Command::Soak => soak::run(&root),
+        Command::Check(args) => check::run(&root, &args),
+        Command::Handin(args) => handin::run(&root, &args),
         Command::Starter(args) => starter::run(&root, &args), // teacher only
         Command::StarterCheck => starter_check::run(&root),   // teacher only
         Command::Gallery(args) => gallery::run(&root, &args), // teacher only
-        Command::Grade(args) => grade::run(&root, &args),     // teacher only
-        Command::GradeCheck => grade::check::run(&root),      // teacher only
+        Command::Grade(args) => grade::run(&root, &args).map(drop), // teacher only
+        Command::GradeCheck(args) => grade_check::run(&root, &args), // teacher only
+        Command::Limits(args) => grade::sandbox::launch(&args), // teacher only
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -16,14 +16,19 @@ use crate::course::Scenario;
 pub fn command(exe: &Path, assets: &Path, scenario: &Scenario, png: &Path) -> Command {
     let mut command = Command::new(exe);
     command
-        .arg("--headless")
-        .args(scenario.args)
-        .arg("--screenshot")
-        .arg(png)
+        .args(arguments(scenario, png))
         .env("IRG_ASSETS", assets)
         .current_dir(assets)
         .stdin(Stdio::null());
     command
+}
+
+/// The program's arguments that render `scenario` headless into `png`.
+pub fn arguments(scenario: &Scenario, png: &Path) -> Vec<std::ffi::OsString> {
+    let mut args: Vec<std::ffi::OsString> = vec!["--headless".into()];
+    args.extend(scenario.args.iter().map(Into::into));
+    args.extend(["--screenshot".into(), png.into()]);
+    args
 }
 
 /// How a picture compares with its reference.

@@ -45,9 +45,10 @@ const TEACHER_ONLY: &[&str] = &[
     "docs/",
     "tests/tests/tidy.rs",
     "xtask/src/grade/",
+    "xtask/src/grade_check/",
     "xtask/src/starter.rs",
+    "xtask/src/starter_readme.rs",
     "xtask/src/starter_check.rs",
-    "xtask/src/course.rs",
     "xtask/src/gallery.rs",
     "xtask/src/scenario.rs",
 ];
@@ -199,6 +200,13 @@ fn strip(file: &str, text: &str, lab: &str, regions: &[Region]) -> Result<String
         out.push('\n');
     }
     Ok(out)
+}
+
+/// Whether the solution's `file` holds a task for the student (a solution region). A lab's file
+/// without one is the course's alone: the grader compiles its own copy of it whatever a hand-in's
+/// says (the lab 8 checks and the lab 5 square check are such files).
+pub fn has_regions(file: &str, text: &str) -> Result<bool> {
+    Ok(!regions(file, text)?.is_empty())
 }
 
 /// The solution `text` of `file` with only the regions whose task line contains `task` replaced
@@ -445,13 +453,14 @@ pub fn generate(root: &Path, out: &Path, labs: &[&'static Lab]) -> Result<()> {
         }
     }
 
-    let student_readme = course::student_readme(&teacher_readme, &stripped_labs, |lab| {
-        todos
-            .iter()
-            .filter(|t| lab_of(&t.path).is_some_and(|l| l.name == lab))
-            .map(|t| (format!("{}:{}", t.path, t.line), t.task.clone()))
-            .collect()
-    });
+    let student_readme =
+        crate::starter_readme::student_readme(&teacher_readme, &stripped_labs, |lab| {
+            todos
+                .iter()
+                .filter(|t| lab_of(&t.path).is_some_and(|l| l.name == lab))
+                .map(|t| (format!("{}:{}", t.path, t.line), t.task.clone()))
+                .collect()
+        });
     std::fs::write(out.join("README.md"), student_readme)
         .with_context(|| format!("writing {}", out.join("README.md").display()))?;
 

@@ -1,11 +1,14 @@
-//! Running a student's program, or anything built from a student's code, with a time limit and a
-//! cap on what is kept of its output: an endless loop is killed with everything it started, and a
-//! program that prints megabytes costs the report a few kilobytes.
+//! Running a step of a hand-in (its build, a test, a scenario) with a time limit and a cap on what
+//! is kept of its output, and, for a test, the grader's channel at its descriptor 3. The step is a
+//! process group's leader (process-wrap): at the limit the whole group is killed, and in the
+//! sandbox that is bubblewrap, whose end takes its whole PID namespace with it.
 
 use std::io::Read;
 use std::process::{Command, ExitStatus, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
+
+use process_wrap::std::CommandWrap;
 
 /// Bytes kept from the start of a stream, and from its end.
 const HEAD: usize = 48 * 1024;
@@ -20,7 +23,7 @@ pub struct Captured {
 }
 
 impl Captured {
-    fn push(&mut self, bytes: &[u8]) {
+    pub fn push(&mut self, bytes: &[u8]) {
         self.total += bytes.len() as u64;
         let room = HEAD.saturating_sub(self.head.len());
         let (to_head, rest) = bytes.split_at(room.min(bytes.len()));
@@ -44,6 +47,11 @@ impl Captured {
         ));
         text
     }
+
+    /// Whether bytes were left out (the channel's records must all be there to count).
+    pub fn was_cut(&self) -> bool {
+        self.total > (self.head.len() + self.tail.len().min(TAIL)) as u64
+    }
 }
 
 /// How a limited run ended.
@@ -53,6 +61,8 @@ pub struct Ran {
     pub status: Option<ExitStatus>,
     pub stdout: Captured,
     pub stderr: Captured,
+    /// What arrived on the grader's channel, when the run had one.
+    pub channel: Option<Captured>,
     pub seconds: f64,
 }
 
@@ -90,55 +100,75 @@ fn drain(mut from: impl Read + Send + 'static) -> mpsc::Receiver<Captured> {
     receive
 }
 
-/// Runs `command` for at most `limit`. On Unix the program gets a process group of its own, so a
-/// kill also ends whatever it started (a test that runs the lab's binary, a build's rustc).
-pub fn run(mut command: Command, limit: Duration) -> std::io::Result<Ran> {
+/// Runs `command` for at most `limit`; with `channel`, a pipe is its descriptor
+/// [`super::sandbox::CHANNEL_FD`] and what the run writes there comes back in [`Ran::channel`].
+pub fn run(mut command: Command, limit: Duration, channel: bool) -> std::io::Result<Ran> {
     command
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped());
-    #[cfg(unix)]
-    std::os::unix::process::CommandExt::process_group(&mut command, 0);
+    let records = if channel {
+        attach_channel(&mut command)?
+    } else {
+        None
+    };
     let start = Instant::now();
-    let mut child = command.spawn()?;
-    let stdout = child.stdout.take().map(drain);
-    let stderr = child.stderr.take().map(drain);
+    let mut wrapped = CommandWrap::from(command);
+    #[cfg(unix)]
+    wrapped.wrap(process_wrap::std::ProcessGroup::leader());
+    // A grader killed by hand takes its step with it (bubblewrap then ends the sandbox).
+    #[cfg(target_os = "linux")]
+    wrapped.wrap(process_wrap::std::PropagateThreadDeath::new(9)?);
+    let mut child = wrapped.spawn()?;
+    // The command holds the parent's end of the channel's pipe: without it gone the pipe would
+    // never end.
+    drop(wrapped);
+    let stdout = child.stdout().take().map(drain);
+    let stderr = child.stderr().take().map(drain);
+    let records = records.map(drain);
     let status = loop {
         if let Some(status) = child.try_wait()? {
             break Some(status);
         }
         if start.elapsed() >= limit {
-            kill_all(&mut child);
+            let _ = child.kill();
             break None;
         }
         std::thread::sleep(Duration::from_millis(20));
     };
     let seconds = start.elapsed().as_secs_f64();
-    // A grandchild that left the process group could hold a pipe open for ever: wait a little,
-    // then report what arrived.
+    // Without a sandbox a grandchild that left the process group could hold a pipe open for
+    // ever: wait a little, then report what arrived.
     let collect = |r: Option<mpsc::Receiver<Captured>>| {
         r.and_then(|r| r.recv_timeout(Duration::from_secs(5)).ok())
-            .unwrap_or_default()
     };
     Ok(Ran {
         status,
-        stdout: collect(stdout),
-        stderr: collect(stderr),
+        stdout: collect(stdout).unwrap_or_default(),
+        stderr: collect(stderr).unwrap_or_default(),
+        channel: collect(records).or(channel.then(Captured::default)),
         seconds,
     })
 }
 
-fn kill_all(child: &mut std::process::Child) {
-    #[cfg(unix)]
-    {
-        let _ = Command::new("kill")
-            .args(["-KILL", "--", &format!("-{}", child.id())])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .status();
-    }
-    let _ = child.kill();
-    let _ = child.wait();
+#[cfg(unix)]
+fn attach_channel(command: &mut Command) -> std::io::Result<Option<std::io::PipeReader>> {
+    use command_fds::{CommandFdExt, FdMapping};
+    let (reader, writer) = std::io::pipe()?;
+    command
+        .fd_mappings(vec![FdMapping {
+            parent_fd: writer.into(),
+            child_fd: super::sandbox::CHANNEL_FD,
+        }])
+        .map_err(std::io::Error::other)?;
+    Ok(Some(reader))
+}
+
+#[cfg(not(unix))]
+fn attach_channel(_command: &mut Command) -> std::io::Result<Option<std::io::PipeReader>> {
+    Err(std::io::Error::other(
+        "the grader's channel needs a Unix system",
+    ))
 }
 
 #[cfg(test)]
@@ -163,6 +193,7 @@ mod tests {
         assert!(text.ends_with("THE END"));
         let cut = 1_000_007 - (HEAD + TAIL) as u64;
         assert!(text.contains(&format!("[... {cut} bytes of output cut ...]")));
+        assert!(c.was_cut());
     }
 
     #[test]
@@ -171,6 +202,7 @@ mod tests {
         c.push(b"hello ");
         c.push(b"world");
         assert_eq!(c.text(), "hello world");
+        assert!(!c.was_cut());
     }
 
     #[cfg(unix)]
@@ -181,6 +213,7 @@ mod tests {
         let ran = run(
             shell("sleep 30 & echo started; while :; do :; done"),
             Duration::from_millis(500),
+            false,
         )
         .expect("sh runs");
         assert!(ran.status.is_none());
@@ -197,10 +230,11 @@ mod tests {
 
     #[cfg(unix)]
     #[test]
-    fn exit_codes_and_both_streams_are_reported() {
+    fn exit_codes_both_streams_and_the_channel_are_reported() {
         let ran = run(
-            shell("echo out; echo err >&2; exit 3"),
+            shell("echo out; echo err >&2; echo record >&3; exit 3"),
             Duration::from_secs(20),
+            true,
         )
         .expect("sh runs");
         assert!(!ran.success());
@@ -209,5 +243,9 @@ mod tests {
             (ran.stdout.text(), ran.stderr.text()),
             ("out\n".into(), "err\n".into())
         );
+        assert_eq!(ran.channel.map(|c| c.text()), Some("record\n".into()));
+        // Without a channel there is no descriptor 3 to write to.
+        let ran = run(shell("echo record >&3"), Duration::from_secs(20), false).expect("sh");
+        assert!(!ran.success() && ran.channel.is_none());
     }
 }

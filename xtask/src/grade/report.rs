@@ -1,26 +1,93 @@
 //! The grader's output: per student a Markdown page and a self-contained HTML page (pictures
 //! inlined), and for the class `grades.csv` and an HTML index with thumbnails.
+//!
+//! Everything in it that a hand-in chose (its id, its panic messages, its compiler errors, its
+//! pictures) is shown as data: CSV cells that a spreadsheet would take for a formula are
+//! neutralised, HTML is escaped, Markdown code blocks are fenced longer than any run of backticks
+//! in them, pictures are decoded within limits and encoded again, and every file is created new in
+//! a folder the grader made (nothing follows a link a run could have planted).
 
 use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
+use base64::Engine as _;
 use image::RgbaImage;
+use percent_encoding::{utf8_percent_encode, AsciiSet, NON_ALPHANUMERIC};
 
-use super::{score, Graded, Picture, Score, REFERENCE};
+use super::{score, Expectations, Graded, Picture, Score, REFERENCE};
 use crate::course::{points, Lab};
+use crate::ids;
 use crate::scenario;
 
 /// The most of a build log or a failure message a page shows.
 const MESSAGE_MAX: usize = 6000;
 const THUMBNAIL: u32 = 160;
+/// The largest picture a scenario run may hand back, in bytes and pixels a side.
+const PICTURE_BYTES: u64 = 64 << 20;
+const PICTURE_SIDE: u32 = 8192;
+
+/// What a URL path segment keeps as it is (RFC 3986's unreserved characters).
+const SEGMENT: &AsciiSet = &NON_ALPHANUMERIC
+    .remove(b'-')
+    .remove(b'_')
+    .remove(b'.')
+    .remove(b'~');
+
+/// The line every page and the console carry when the run had no sandbox.
+pub const UNSANDBOXED: &str = "NOT SANDBOXED (--no-sandbox): the hand-ins' code ran as the \
+                               teacher, with the teacher's files and network; any of it, this \
+                               report included, may have been changed by a hand-in.";
+
+/// Creates `path` (which must not exist: not even as a link) and writes `bytes` into it.
+fn write_new(path: &Path, bytes: &[u8]) -> Result<()> {
+    let mut file = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(path)
+        .with_context(|| format!("creating {}", path.display()))?;
+    file.write_all(bytes)
+        .with_context(|| format!("writing {}", path.display()))
+}
+
+/// Moves a scenario's picture from the run's folder into the report: a regular file of a
+/// picture's size that decodes within the limits, written again by the grader.
+pub fn take_picture(from: &Path, to: &Path) -> Result<()> {
+    let meta = std::fs::symlink_metadata(from)
+        .with_context(|| format!("the run wrote no {}", from.display()))?;
+    if !meta.is_file() || meta.len() > PICTURE_BYTES {
+        bail!("the run's picture is not a regular file of a picture's size");
+    }
+    let mut reader = image::ImageReader::open(from)?.with_guessed_format()?;
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(PICTURE_SIDE);
+    limits.max_image_height = Some(PICTURE_SIDE);
+    limits.max_alloc = Some(512 << 20);
+    reader.limits(limits);
+    let picture = reader
+        .decode()
+        .context("the run's picture does not decode as a PNG within the limits")?
+        .to_rgba8();
+    if let Some(dir) = to.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    write_new(to, &png_bytes(&picture)?)
+}
 
 /// Writes every page, the CSV and the index into `out`; `reference` is the reference solution's
 /// run, whose pictures the students' are compared with.
-pub fn write(lab: &'static Lab, out: &Path, reference: &Graded, graded: &[Graded]) -> Result<()> {
+pub fn write(
+    lab: &'static Lab,
+    out: &Path,
+    reference: &Graded,
+    graded: &[Graded],
+    expectations: &Expectations,
+    sandboxed: bool,
+) -> Result<()> {
     let mut graded = graded.to_vec();
     for g in &mut graded {
-        compare_pictures(out, &g.id, &mut g.pictures)?;
+        compare_pictures(out, &g.folder, &mut g.pictures)?;
     }
     let mut reference = reference.clone();
     for p in reference.pictures.iter_mut().filter(|p| p.rendered) {
@@ -28,40 +95,56 @@ pub fn write(lab: &'static Lab, out: &Path, reference: &Graded, graded: &[Graded
         p.matches = true;
     }
     graded.sort_by_key(|g| g.id.to_lowercase());
+    let context = Run {
+        lab,
+        out,
+        sandboxed,
+        reference_flags: reference.flags.len(),
+    };
     for g in graded.iter().chain(std::iter::once(&reference)) {
-        let folder = out.join(&g.id);
+        let folder = out.join(&g.folder);
         std::fs::create_dir_all(&folder)?;
-        let s = score(lab, g);
-        std::fs::write(folder.join("report.md"), markdown(lab, g, &s))
-            .with_context(|| format!("writing {}", folder.join("report.md").display()))?;
-        std::fs::write(folder.join("report.html"), html(lab, out, g, &s)?)
-            .with_context(|| format!("writing {}", folder.join("report.html").display()))?;
+        let s = score(lab, g, expectations);
+        write_new(
+            &folder.join("report.md"),
+            markdown(&context, g, &s).as_bytes(),
+        )?;
+        write_new(
+            &folder.join("report.html"),
+            html(&context, g, &s)?.as_bytes(),
+        )?;
     }
-    std::fs::write(out.join("grades.csv"), csv(lab, &graded)).context("writing grades.csv")?;
-    std::fs::write(
-        out.join("index.html"),
-        index(lab, out, &reference, &graded)?,
-    )
-    .context("writing index.html")?;
+    write_new(&out.join("grades.csv"), &csv(lab, &graded, expectations)?)?;
+    write_new(
+        &out.join("index.html"),
+        index(&context, &reference, &graded, expectations)?.as_bytes(),
+    )?;
     Ok(())
 }
 
-/// Compares each rendered picture of `id` with the reference's and writes `<name>-diff.png`.
-fn compare_pictures(out: &Path, id: &str, pictures: &mut [Picture]) -> Result<()> {
+/// What every page needs to know of the run.
+struct Run<'a> {
+    lab: &'static Lab,
+    out: &'a Path,
+    sandboxed: bool,
+    /// How many lines of the reference the scan lists (its GL calls are `unsafe`, say): a
+    /// hand-in's count reads against it.
+    reference_flags: usize,
+}
+
+/// Compares each rendered picture of `folder` with the reference's and writes `<name>-diff.png`.
+fn compare_pictures(out: &Path, folder: &str, pictures: &mut [Picture]) -> Result<()> {
     for p in pictures.iter_mut().filter(|p| p.rendered) {
         let name = p.scenario.name;
-        let theirs = out.join(id).join(format!("{name}.png"));
+        let theirs = out.join(folder).join(format!("{name}.png"));
         let reference = out.join(REFERENCE).join(format!("{name}.png"));
         let (Ok(theirs), Ok(reference)) = (image::open(&theirs), image::open(&reference)) else {
             p.verdict = "no reference picture to compare with".into();
             continue;
         };
         let comparison = scenario::compare(&theirs.to_rgba8(), &reference.to_rgba8());
-        let diff = out.join(id).join(format!("{name}-diff.png"));
-        comparison
-            .diff
-            .save(&diff)
-            .with_context(|| format!("writing {}", diff.display()))?;
+        let diff = out.join(folder).join(format!("{name}-diff.png"));
+        write_new(&diff, &png_bytes(&comparison.diff)?)?;
         p.matches = comparison.matches;
         p.verdict = comparison.summary;
     }
@@ -83,9 +166,33 @@ fn cut(text: &str) -> String {
     )
 }
 
+/// A Markdown code block holding `text` as it is: its fence is longer than any run of backticks
+/// in the text, so no line of it can close the block.
+fn fenced(text: &str) -> String {
+    let longest = text.split(|c| c != '`').map(str::len).max().unwrap_or(0);
+    let fence = "`".repeat(longest.max(2) + 1);
+    format!("{fence}text\n{text}\n{fence}")
+}
+
+/// `text` as Markdown inline text (an id in a heading): no markup of its own.
+fn markdown_text(text: &str) -> String {
+    let mut out = String::new();
+    for c in ids::printable(text).chars() {
+        if "\\`*_{}[]()#+-.!|<>~".contains(c) {
+            out.push('\\');
+        }
+        out.push(c);
+    }
+    out
+}
+
 /// The page's first lines: the verdict a student reads first.
-fn headline(lab: &Lab, g: &Graded, s: &Score) -> Vec<String> {
+fn headline(context: &Run, g: &Graded, s: &Score) -> Vec<String> {
+    let lab = context.lab;
     let mut lines = Vec::new();
+    if !context.sandboxed {
+        lines.push(UNSANDBOXED.to_string());
+    }
     if let Some(why) = &g.refused {
         lines.push(format!("Not graded: {why}"));
         return lines;
@@ -121,11 +228,18 @@ fn headline(lab: &Lab, g: &Graded, s: &Score) -> Vec<String> {
         None => {}
     }
     lines.push(format!(
-        "Graded: the submission's `src/` and `shaders/{}/`; its Cargo.toml and tests are the \
-         course's.",
+        "Graded: the submission's `src/` and `shaders/{}/`; its Cargo.toml, its tests and the \
+         source files without a task are the course's.",
         lab.name
     ));
     lines.extend(g.notes.iter().cloned());
+    if !g.flags.is_empty() {
+        lines.push(format!(
+            "For the teacher: {} lines to read (the reference has {}), listed at the end.",
+            g.flags.len(),
+            context.reference_flags
+        ));
+    }
     lines
 }
 
@@ -133,10 +247,10 @@ fn task_kind(tenths: Option<u32>) -> String {
     tenths.map_or("required".into(), |t| format!("extra ({} boda)", points(t)))
 }
 
-fn markdown(lab: &Lab, g: &Graded, s: &Score) -> String {
-    let mut md = format!("# {}: {}\n\n", lab.name, g.id);
-    for line in headline(lab, g, s) {
-        let _ = writeln!(md, "{line}\n");
+fn markdown(context: &Run, g: &Graded, s: &Score) -> String {
+    let mut md = format!("# {}: {}\n\n", context.lab.name, markdown_text(&g.id));
+    for line in headline(context, g, s) {
+        let _ = writeln!(md, "{}\n", ids::printable(&line));
     }
     if g.refused.is_some() {
         return md;
@@ -155,19 +269,25 @@ fn markdown(lab: &Lab, g: &Graded, s: &Score) -> String {
     for t in s.tasks.iter().filter(|t| !t.passed) {
         let _ = writeln!(md, "\n### Not passed: {}\n", t.task.what);
         for (test, why) in &t.failing {
-            let _ = writeln!(md, "`{test}`:\n\n```text\n{}\n```\n", cut(why));
+            let _ = writeln!(md, "`{test}`:\n\n{}\n", fenced(&cut(why)));
         }
     }
     if !g.pictures.is_empty() {
         md.push_str("\n## Pictures\n\nYours, the reference's, and where they differ (red).\n\n");
         for p in &g.pictures {
             let name = p.scenario.name;
-            let _ = writeln!(md, "### {name}: {}\n\n{}\n", p.scenario.shows, p.verdict);
+            let _ = writeln!(
+                md,
+                "### {name}: {}\n\n{}\n",
+                p.scenario.shows,
+                fenced(&p.verdict)
+            );
             if p.rendered {
+                let up = "../".repeat(g.folder.matches('/').count() + 1);
                 let _ = writeln!(
                     md,
                     "| yours | reference | difference |\n|---|---|---|\n\
-                     | ![]({name}.png) | ![](../{REFERENCE}/{name}.png) | ![]({name}-diff.png) |\n"
+                     | ![]({name}.png) | ![]({up}{REFERENCE}/{name}.png) | ![]({name}-diff.png) |\n"
                 );
             }
         }
@@ -175,7 +295,13 @@ fn markdown(lab: &Lab, g: &Graded, s: &Score) -> String {
     let others: Vec<_> = g
         .tests
         .iter()
-        .filter(|t| !lab.tasks.iter().any(|k| k.tests.contains(&t.name.as_str())))
+        .filter(|t| {
+            !context
+                .lab
+                .tasks
+                .iter()
+                .any(|k| k.tests.contains(&t.name.as_str()))
+        })
         .collect();
     if !others.is_empty() {
         md.push_str("\n## The lab's other tests (no points of their own)\n\n");
@@ -190,16 +316,22 @@ fn markdown(lab: &Lab, g: &Graded, s: &Score) -> String {
         }
     }
     if let Some(b) = g.build.as_ref().filter(|b| !b.ok) {
-        let _ = writeln!(md, "\n## Build errors\n\n```text\n{}\n```", cut(&b.errors));
+        let _ = writeln!(md, "\n## Build errors\n\n{}", fenced(&cut(&b.errors)));
+    }
+    if !g.flags.is_empty() {
+        let lines: Vec<String> = g.flags.iter().map(ToString::to_string).collect();
+        let _ = writeln!(
+            md,
+            "\n## For the teacher: lines to read\n\nWhat could get points without the work, or \
+             reach outside the lab (a line is not a verdict).\n\n{}",
+            fenced(&lines.join("\n"))
+        );
     }
     md
 }
 
 fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    html_escape::encode_double_quoted_attribute(&ids::printable_keeping_lines(text)).into_owned()
 }
 
 /// Markdown's inline code (`name`) as HTML, for the headline's lines.
@@ -213,26 +345,6 @@ fn inline(text: &str) -> String {
         }
     }
     html
-}
-
-const BASE64: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-
-fn base64(bytes: &[u8]) -> String {
-    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
-    for chunk in bytes.chunks(3) {
-        let n = chunk
-            .iter()
-            .enumerate()
-            .fold(0u32, |n, (i, &b)| n | u32::from(b) << (16 - 8 * i));
-        for i in 0..4 {
-            if i <= chunk.len() {
-                out.push(BASE64[(n >> (18 - 6 * i) & 63) as usize] as char);
-            } else {
-                out.push('=');
-            }
-        }
-    }
-    out
 }
 
 fn png_bytes(picture: &RgbaImage) -> Result<Vec<u8>> {
@@ -261,7 +373,7 @@ fn img(path: &Path, width: Option<u32>) -> Result<String> {
     let size = width.map(|w| format!(" width=\"{w}\"")).unwrap_or_default();
     Ok(format!(
         "<img alt=\"\"{size} src=\"data:image/png;base64,{}\">",
-        base64(&png_bytes(&picture)?)
+        base64::engine::general_purpose::STANDARD.encode(png_bytes(&picture)?)
     ))
 }
 
@@ -270,12 +382,21 @@ const STYLE: &str = "body{font-family:system-ui,sans-serif;max-width:72rem;margi
                      td,th{border:1px solid #ccc;padding:.3rem .6rem;vertical-align:top;\
                      text-align:left}pre{background:#f4f4f4;padding:.6rem;overflow:auto;\
                      white-space:pre-wrap}.ok{color:#176f2c}.bad{color:#b00020;font-weight:bold}\
-                     img{max-width:100%;image-rendering:pixelated}.none{color:#888}";
+                     img{max-width:100%;image-rendering:pixelated}.none{color:#888}\
+                     .warning{background:#b00020;color:#fff;padding:.6rem;font-weight:bold}";
 
-fn page(title: &str, body: &str) -> String {
+fn page(context: &Run, title: &str, body: &str) -> String {
+    let warning = if context.sandboxed {
+        String::new()
+    } else {
+        format!("<p class=\"warning\">{}</p>\n", escape(UNSANDBOXED))
+    };
+    // No script, no style or picture from elsewhere: what a hand-in wrote stays text.
     format!(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title>\
-         <style>{STYLE}</style></head><body>\n{body}</body></html>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
+         <meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; \
+         img-src data:; style-src 'unsafe-inline'\"><title>{}</title>\
+         <style>{STYLE}</style></head><body>\n{warning}{body}</body></html>\n",
         escape(title)
     )
 }
@@ -288,13 +409,18 @@ fn verdict(passed: bool) -> &'static str {
     }
 }
 
-fn html(lab: &Lab, out: &Path, g: &Graded, s: &Score) -> Result<String> {
+fn html(context: &Run, g: &Graded, s: &Score) -> Result<String> {
+    let lab = context.lab;
+    let out = context.out;
     let mut body = format!("<h1>{}: {}</h1>\n", lab.name, escape(&g.id));
-    for line in headline(lab, g, s) {
-        let _ = writeln!(body, "<p>{}</p>", inline(&line));
+    for line in headline(context, g, s)
+        .iter()
+        .skip(usize::from(!context.sandboxed))
+    {
+        let _ = writeln!(body, "<p>{}</p>", inline(line));
     }
     if g.refused.is_some() {
-        return Ok(page(&g.id, &body));
+        return Ok(page(context, &g.id, &body));
     }
     body.push_str(
         "<h2>Tasks</h2>\n<table><tr><th>task</th><th>kind</th><th>result</th>\
@@ -331,7 +457,7 @@ fn html(lab: &Lab, out: &Path, g: &Graded, s: &Score) -> Result<String> {
             let name = p.scenario.name;
             let _ = writeln!(
                 body,
-                "<h3>{name}: {}</h3>\n<p>{}</p>",
+                "<h3>{name}: {}</h3>\n<pre>{}</pre>",
                 escape(p.scenario.shows),
                 escape(&p.verdict)
             );
@@ -340,9 +466,9 @@ fn html(lab: &Lab, out: &Path, g: &Graded, s: &Score) -> Result<String> {
                     body,
                     "<table><tr><th>yours</th><th>reference</th><th>difference</th></tr><tr>\
                      <td>{}</td><td>{}</td><td>{}</td></tr></table>",
-                    img(&out.join(&g.id).join(format!("{name}.png")), None)?,
+                    img(&out.join(&g.folder).join(format!("{name}.png")), None)?,
                     img(&out.join(REFERENCE).join(format!("{name}.png")), None)?,
-                    img(&out.join(&g.id).join(format!("{name}-diff.png")), None)?
+                    img(&out.join(&g.folder).join(format!("{name}-diff.png")), None)?
                 );
             }
         }
@@ -354,20 +480,34 @@ fn html(lab: &Lab, out: &Path, g: &Graded, s: &Score) -> Result<String> {
             escape(&cut(&b.errors))
         );
     }
-    Ok(page(&format!("{}: {}", lab.name, g.id), &body))
+    if !g.flags.is_empty() {
+        let lines: Vec<String> = g.flags.iter().map(ToString::to_string).collect();
+        let _ = writeln!(
+            body,
+            "<h2>For the teacher: lines to read</h2>\n<p>What could get points without the work, \
+             or reach outside the lab (a line is not a verdict).</p>\n<pre>{}</pre>",
+            escape(&lines.join("\n"))
+        );
+    }
+    Ok(page(context, &format!("{}: {}", lab.name, g.id), &body))
 }
 
-fn csv_field(text: &str) -> String {
-    if text.contains([',', '"', '\n']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
+/// A cell as a spreadsheet shows it: one that would start a formula (`=`, `+`, `-`, `@`, a tab
+/// or a carriage return: OWASP's list) gets a leading `'`, which spreadsheets take as "text".
+fn cell(text: &str) -> String {
+    let text = ids::printable(text);
+    if text.starts_with(['=', '+', '-', '@', '\t', '\r']) {
+        format!("'{text}")
     } else {
-        text.to_string()
+        text
     }
 }
 
 /// The class's table: per student the build, each task (required: 1 or 0; extra: its points),
-/// whether every required task passed, and the total of the extras after the lab's cap.
-pub fn csv(lab: &'static Lab, graded: &[Graded]) -> String {
+/// whether every required task passed, the total of the extras after the lab's cap, and how many
+/// lines the teacher should read.
+pub fn csv(lab: &'static Lab, graded: &[Graded], expectations: &Expectations) -> Result<Vec<u8>> {
+    let mut writer = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["student".to_string(), "build_ok".to_string()];
     for (i, t) in lab.tasks.iter().enumerate() {
         header.push(format!(
@@ -377,17 +517,12 @@ pub fn csv(lab: &'static Lab, graded: &[Graded]) -> String {
             t.what
         ));
     }
-    header.extend(["passed".to_string(), "total".to_string()]);
-    let mut text = header
-        .iter()
-        .map(|h| csv_field(h))
-        .collect::<Vec<_>>()
-        .join(",");
-    text.push('\n');
+    header.extend(["passed".into(), "total".into(), "lines_to_read".into()]);
+    writer.write_record(header.iter().map(|h| cell(h)))?;
     for g in graded {
-        let s = score(lab, g);
+        let s = score(lab, g, expectations);
         let mut row = vec![
-            g.id.clone(),
+            cell(&g.id),
             if g.built() { "yes" } else { "no" }.to_string(),
         ];
         for t in &s.tasks {
@@ -398,15 +533,10 @@ pub fn csv(lab: &'static Lab, graded: &[Graded]) -> String {
         }
         row.push(if s.passed() { "yes" } else { "no" }.to_string());
         row.push(points(s.tenths));
-        text.push_str(
-            &row.iter()
-                .map(|f| csv_field(f))
-                .collect::<Vec<_>>()
-                .join(","),
-        );
-        text.push('\n');
+        row.push(g.flags.len().to_string());
+        writer.write_record(&row)?;
     }
-    text
+    writer.into_inner().context("writing grades.csv")
 }
 
 /// `R1`, `R2` for required tasks and `E1`, `E2` for extras, in the table's order.
@@ -423,8 +553,24 @@ fn task_tag(lab: &Lab, index: usize) -> String {
     )
 }
 
-fn index(lab: &'static Lab, out: &Path, reference: &Graded, graded: &[Graded]) -> Result<String> {
-    let rs = score(lab, reference);
+/// A folder of the report as a relative URL (each segment percent-encoded: ids hold spaces,
+/// `#`, `?`).
+fn url(folder: &str) -> String {
+    folder
+        .split('/')
+        .map(|s| utf8_percent_encode(s, SEGMENT).to_string())
+        .collect::<Vec<_>>()
+        .join("/")
+}
+
+fn index(
+    context: &Run,
+    reference: &Graded,
+    graded: &[Graded],
+    expectations: &Expectations,
+) -> Result<String> {
+    let lab = context.lab;
+    let rs = score(lab, reference, expectations);
     let reference_tests = reference.tests.iter().filter(|t| t.passed).count();
     let mut body = format!(
         "<h1>{}: {} submissions</h1>\n<p>{}</p>\n<p>The reference solution: {} of {} tests \
@@ -441,31 +587,31 @@ fn index(lab: &'static Lab, out: &Path, reference: &Graded, graded: &[Graded]) -
     );
     body.push_str(
         "<table><tr><th>student</th><th>build</th><th>required</th><th>lab</th>\
-                   <th>extras</th>",
+                   <th>extras</th><th>lines to read</th>",
     );
     for p in &reference.pictures {
         let _ = write!(body, "<th>{}</th>", escape(p.scenario.name));
     }
     body.push_str("</tr>\n");
     for g in graded {
-        let s = score(lab, g);
+        let s = score(lab, g, expectations);
         let link = format!(
-            "<a href=\"{0}/report.html\">{1}</a>",
-            escape(&percent(&g.id)),
+            "<a href=\"{}/report.html\">{}</a>",
+            escape(&url(&g.folder)),
             escape(&g.id)
         );
         if let Some(why) = &g.refused {
             let _ = writeln!(
                 body,
                 "<tr><td>{link}</td><td colspan=\"{}\" class=\"bad\">not graded: {}</td></tr>",
-                4 + reference.pictures.len(),
+                5 + reference.pictures.len(),
                 escape(why)
             );
             continue;
         }
         let _ = write!(
             body,
-            "<tr><td>{link}</td><td>{}</td><td>{} / {}</td><td>{}</td><td>{}</td>",
+            "<tr><td>{link}</td><td>{}</td><td>{} / {}</td><td>{}</td><td>{}</td><td>{}</td>",
             if g.built() {
                 "<span class=\"ok\">ok</span>"
             } else {
@@ -474,29 +620,20 @@ fn index(lab: &'static Lab, out: &Path, reference: &Graded, graded: &[Graded]) -
             s.required_passed,
             s.required,
             verdict(s.passed()),
-            points(s.tenths)
+            points(s.tenths),
+            g.flags.len()
         );
         for p in &reference.pictures {
-            let png = out.join(&g.id).join(format!("{}.png", p.scenario.name));
+            let png = context
+                .out
+                .join(&g.folder)
+                .join(format!("{}.png", p.scenario.name));
             let _ = write!(body, "<td>{}</td>", img(&png, Some(THUMBNAIL))?);
         }
         body.push_str("</tr>\n");
     }
     body.push_str("</table>\n");
-    Ok(page(&format!("{}: grades", lab.name), &body))
-}
-
-/// A student id as a relative URL: folder names may hold spaces and `#`.
-fn percent(id: &str) -> String {
-    let mut url = String::new();
-    for b in id.bytes() {
-        if b.is_ascii_alphanumeric() || b"-_.~".contains(&b) {
-            url.push(b as char);
-        } else {
-            let _ = write!(url, "%{b:02X}");
-        }
-    }
-    url
+    Ok(page(context, &format!("{}: grades", lab.name), &body))
 }
 
 #[cfg(test)]
@@ -504,38 +641,59 @@ mod tests {
     use super::*;
 
     #[test]
-    fn base64_of_the_rfc_4648_vectors() {
-        for (plain, coded) in [
-            ("", ""),
-            ("f", "Zg=="),
-            ("fo", "Zm8="),
-            ("foo", "Zm9v"),
-            ("foob", "Zm9vYg=="),
-            ("fooba", "Zm9vYmE="),
-            ("foobar", "Zm9vYmFy"),
+    fn cells_that_would_be_formulas_are_text() {
+        for formula in [
+            "=HYPERLINK(\"http://x\",\"y\")",
+            "+1",
+            "-2+3",
+            "@SUM(A1)",
+            "\t=1",
+            "\r+1",
         ] {
-            assert_eq!(base64(plain.as_bytes()), coded, "{plain}");
+            assert!(cell(formula).starts_with('\''), "{formula:?}");
         }
+        // A tab or a carriage return goes with the other control characters.
+        assert_eq!(cell("\t=1"), "'=1");
+        assert_eq!(cell("\rx"), "x");
+        assert_eq!(cell("Ivana Horvat-Šimić"), "Ivana Horvat-Šimić");
+        assert_eq!(cell("0.5"), "0.5");
     }
 
     #[test]
-    fn csv_quotes_what_needs_it() {
-        assert_eq!(csv_field("plain"), "plain");
-        assert_eq!(csv_field("a, b"), "\"a, b\"");
-        assert_eq!(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+    fn the_csv_quotes_what_needs_it() {
+        let mut writer = csv::Writer::from_writer(Vec::new());
+        writer
+            .write_record([cell("a, b"), cell("say \"hi\""), cell("=1+1")])
+            .unwrap();
+        let text = String::from_utf8(writer.into_inner().unwrap()).unwrap();
+        assert_eq!(text, "\"a, b\",\"say \"\"hi\"\"\",'=1+1\n");
     }
 
     #[test]
-    fn ids_become_urls_and_markup_is_escaped() {
+    fn folders_become_urls_and_markup_is_escaped() {
         assert_eq!(
-            percent("Ivana Horvat-Šimić"),
-            "Ivana%20Horvat-%C5%A0imi%C4%87"
+            url("students/Ivana Horvat-Šimić"),
+            "students/Ivana%20Horvat-%C5%A0imi%C4%87"
         );
+        assert_eq!(url("students/a#b?c"), "students/a%23b%3Fc");
         assert_eq!(escape("<b>&\"</b>"), "&lt;b&gt;&amp;&quot;&lt;/b&gt;");
         assert_eq!(
             inline("see `src/a.rs` now"),
             "see <code>src/a.rs</code> now"
         );
+        assert_eq!(
+            markdown_text("[x](javascript:y)"),
+            "\\[x\\]\\(javascript:y\\)"
+        );
+    }
+
+    #[test]
+    fn a_fence_is_longer_than_any_backticks_inside() {
+        let message = "left: ```\n```\nright";
+        let block = fenced(message);
+        assert!(block.starts_with("````text\n"), "{block}");
+        assert!(block.ends_with("\n````"));
+        assert_eq!(fenced("plain"), "```text\nplain\n```");
     }
 
     #[test]
@@ -544,5 +702,35 @@ mod tests {
         let shown = cut(&long);
         assert!(shown.contains("more bytes in the log"));
         assert!(shown.len() < MESSAGE_MAX + 100);
+    }
+
+    #[test]
+    fn a_picture_is_taken_only_as_a_picture_within_the_limits() {
+        let dir = tempfile::tempdir().unwrap();
+        let good = dir.path().join("good.png");
+        RgbaImage::new(4, 3).save(&good).unwrap();
+        take_picture(&good, &dir.path().join("out/good.png")).expect("a picture");
+        assert_eq!(
+            image::open(dir.path().join("out/good.png"))
+                .unwrap()
+                .width(),
+            4
+        );
+        // Not twice: the report's files are new.
+        assert!(take_picture(&good, &dir.path().join("out/good.png")).is_err());
+        let text = dir.path().join("text.png");
+        std::fs::write(&text, "not a picture").unwrap();
+        assert!(take_picture(&text, &dir.path().join("out/text.png")).is_err());
+        // Wider than any scenario draws: refused by its size, before its pixels are decoded.
+        let wide = dir.path().join("wide.png");
+        RgbaImage::new(PICTURE_SIDE + 1, 1).save(&wide).unwrap();
+        let err = take_picture(&wide, &dir.path().join("out/wide.png")).unwrap_err();
+        assert!(format!("{err:#}").contains("limits"), "{err:#}");
+        #[cfg(unix)]
+        {
+            let link = dir.path().join("link.png");
+            std::os::unix::fs::symlink(&good, &link).unwrap();
+            assert!(take_picture(&link, &dir.path().join("out/link.png")).is_err());
+        }
     }
 }

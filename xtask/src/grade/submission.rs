@@ -1,18 +1,25 @@
-//! A student's submission: unpacked, found, and put into a grading workspace. What is graded is
-//! the student's `src/` and `shaders/<lab>/`; the lab's `Cargo.toml` and tests are the course's,
-//! and so is every test module at the end of a source file.
+//! A student's hand-in: copied out of where the teacher keeps it (a zip unpacked, a folder copied
+//! without following links, both with the same limits), found, and laid out as the grader compiles
+//! it. What is graded is the student's `src/` and `shaders/<lab>/`; the lab's `Cargo.toml`, its
+//! `tests/`, every test module at the end of a source file and every source file without a task
+//! (a solution region) are the course's.
 
+use std::collections::{BTreeMap, BTreeSet};
+use std::io::Read as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
+use unicode_normalization::UnicodeNormalization as _;
 
-use crate::files::copy_dir;
+use super::instrument::{combine, Marks};
 
-/// The most a zip may unpack to, and the most entries it may hold: a submission is a crate.
-const ZIP_MAX_BYTES: u64 = 256 * 1024 * 1024;
-const ZIP_MAX_ENTRIES: usize = 20_000;
-/// How deep below the submission's top the crate and its shaders are looked for.
+/// The most a hand-in may hold, and the most entries: a hand-in is a crate.
+const MAX_BYTES: u64 = 256 * 1024 * 1024;
+const MAX_ENTRIES: usize = 20_000;
+/// How deep below the hand-in's top the crate and its shaders are looked for.
 const SEARCH_DEPTH: usize = 4;
+/// The largest `Cargo.toml` read while looking for the crate.
+const MANIFEST_MAX: u64 = 64 * 1024;
 
 /// Where a submission's files are.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,22 +37,66 @@ pub fn student_id(path: &Path) -> Option<String> {
     (!id.is_empty() && !id.starts_with('.')).then(|| id.to_string())
 }
 
+/// A relative path as a key that two names a case-insensitive or normalising file system (macOS,
+/// Windows) would take for one file share.
+fn folded(path: &str) -> String {
+    path.nfc().collect::<String>().to_lowercase()
+}
+
+/// Counts what a hand-in unpacks to, and refuses it past the limits or at a second entry of one
+/// (folded) name.
+#[derive(Default)]
+struct Budget {
+    bytes: u64,
+    entries: usize,
+    names: BTreeSet<String>,
+}
+
+impl Budget {
+    fn take(&mut self, name: &str, bytes: u64) -> Result<()> {
+        self.entries += 1;
+        self.bytes += bytes;
+        if self.entries > MAX_ENTRIES {
+            bail!("refused: the hand-in holds more than {MAX_ENTRIES} entries");
+        }
+        if self.bytes > MAX_BYTES {
+            bail!("refused: the hand-in unpacks to more than {MAX_BYTES} bytes");
+        }
+        if !self.names.insert(folded(name.trim_end_matches('/'))) {
+            bail!(
+                "refused: `{name}` is in the hand-in twice (names that differ only in case or \
+                 accents are one file on Windows and macOS)"
+            );
+        }
+        Ok(())
+    }
+}
+
 /// Unpacks the zip `archive` into `into`. An entry that would land outside `into` (an absolute
-/// path, `..`), a symbolic link, or an archive larger than [`ZIP_MAX_BYTES`] refuses the whole
-/// zip: nothing of a crafted archive reaches the disk outside the scratch folder.
+/// path, `..`), a symbolic link, two entries of one name, or an archive past the limits refuses
+/// the whole zip before anything is written.
 pub fn unzip(archive: &Path, into: &Path) -> Result<()> {
     let file = std::fs::File::open(archive)
         .with_context(|| format!("cannot open {}", archive.display()))?;
     let mut zip = zip::ZipArchive::new(file)
         .with_context(|| format!("{} is not a zip archive", archive.display()))?;
-    if zip.len() > ZIP_MAX_ENTRIES {
+    // A reader keeps one entry of a name; the archive's own count says whether it held more.
+    if let Some(declared) = declared_entries(archive)? {
+        if declared != zip.len() {
+            bail!(
+                "refused: the zip holds {declared} entries but only {} names: an entry is in it \
+                 twice",
+                zip.len()
+            );
+        }
+    }
+    if zip.len() > MAX_ENTRIES {
         bail!(
-            "the zip holds {} entries (at most {ZIP_MAX_ENTRIES})",
+            "refused: the zip holds {} entries (at most {MAX_ENTRIES})",
             zip.len()
         );
     }
-    // Check every entry before writing any.
-    let mut total = 0u64;
+    let mut budget = Budget::default();
     for i in 0..zip.len() {
         let entry = zip.by_index(i).context("a damaged zip entry")?;
         let name = entry.name().map(|n| n.into_owned()).unwrap_or_default();
@@ -55,17 +106,14 @@ pub fn unzip(archive: &Path, into: &Path) -> Result<()> {
         if entry.is_symlink() {
             bail!("refused: the zip entry `{name}` is a symbolic link");
         }
-        total += entry.size();
-    }
-    if total > ZIP_MAX_BYTES {
-        bail!("the zip unpacks to {total} bytes (at most {ZIP_MAX_BYTES})");
+        budget.take(&name, entry.size())?;
     }
     for i in 0..zip.len() {
         let mut entry = zip.by_index(i).context("a damaged zip entry")?;
         let Some(relative) = entry.enclosed_name() else {
             bail!("refused: a zip entry points outside the submission's folder");
         };
-        let path = into.join(relative);
+        let path = into.join(&relative);
         if entry.is_dir() {
             std::fs::create_dir_all(&path)?;
             continue;
@@ -73,11 +121,103 @@ pub fn unzip(archive: &Path, into: &Path) -> Result<()> {
         if let Some(parent) = path.parent() {
             std::fs::create_dir_all(parent)?;
         }
-        let mut out = std::fs::File::create(&path)
+        let mut out = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&path)
             .with_context(|| format!("cannot write {}", path.display()))?;
-        std::io::copy(&mut entry, &mut out)
+        // The declared size is the archive's word: the bytes written are counted again.
+        let limit = entry.size().min(MAX_BYTES);
+        let copied = std::io::copy(&mut (&mut entry).take(limit + 1), &mut out)
             .with_context(|| format!("unpacking {}", entry.name().unwrap_or_default()))?;
+        if copied > limit {
+            bail!(
+                "refused: the zip entry `{}` is larger than it says",
+                relative.display()
+            );
+        }
     }
+    Ok(())
+}
+
+/// The number of entries the zip's end record declares (`None` for a zip64 archive, whose count
+/// is elsewhere and which no crate of a hand-in's size needs).
+fn declared_entries(archive: &Path) -> Result<Option<usize>> {
+    use std::io::{Seek, SeekFrom};
+    let mut file = std::fs::File::open(archive)?;
+    let length = file.seek(SeekFrom::End(0))?;
+    // The end record is 22 bytes and may be followed by a comment of up to 65,535.
+    let tail = length.min(22 + 65_535);
+    file.seek(SeekFrom::Start(length - tail))?;
+    let mut bytes = Vec::with_capacity(tail as usize);
+    file.take(tail).read_to_end(&mut bytes)?;
+    let Some(at) = bytes
+        .windows(4)
+        .rposition(|w| w == [0x50, 0x4b, 0x05, 0x06])
+    else {
+        return Ok(None);
+    };
+    let total = bytes
+        .get(at + 10..at + 12)
+        .map(|b| u16::from_le_bytes([b[0], b[1]]));
+    Ok(total.filter(|&n| n != 0xffff).map(usize::from))
+}
+
+/// Copies the folder hand-in `from` into `into`: regular files and folders only (a link, a pipe
+/// or a device refuses the hand-in, so no hand-in can point at a classmate's folder or at the
+/// teacher's files), without build outputs and hidden folders, within the zips' limits.
+pub fn copy_folder(from: &Path, into: &Path) -> Result<()> {
+    let mut budget = Budget::default();
+    let mut stack = vec![PathBuf::new()];
+    while let Some(relative) = stack.pop() {
+        let dir = from.join(&relative);
+        std::fs::create_dir_all(into.join(&relative))?;
+        let mut entries: Vec<_> = std::fs::read_dir(&dir)
+            .with_context(|| format!("reading {}", dir.display()))?
+            .collect::<std::io::Result<_>>()?;
+        entries.sort_by_key(|e| e.file_name());
+        for entry in entries {
+            let name = entry.file_name();
+            let shown = relative.join(&name);
+            let kind = entry.file_type()?;
+            if kind.is_symlink() {
+                bail!(
+                    "refused: `{}` is a symbolic link (hand in files, not links)",
+                    shown.display()
+                );
+            }
+            if kind.is_dir() {
+                let skipped = name.to_string_lossy().starts_with('.') || name == "target";
+                if !skipped {
+                    budget.take(&shown.to_string_lossy(), 0)?;
+                    stack.push(shown);
+                }
+            } else if kind.is_file() {
+                let size = entry.metadata()?.len();
+                budget.take(&shown.to_string_lossy(), size)?;
+                copy_regular(&entry.path(), &into.join(&shown), size)?;
+            } else {
+                bail!("refused: `{}` is not a regular file", shown.display());
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Copies one regular file without following a link at either end, and no more than `size` bytes
+/// (a file that grows while it is copied does not fill the disk).
+fn copy_regular(from: &Path, to: &Path, size: u64) -> Result<()> {
+    let file = std::fs::File::open(from).with_context(|| format!("reading {}", from.display()))?;
+    if !file.metadata()?.is_file() {
+        bail!("refused: `{}` is not a regular file", from.display());
+    }
+    let mut out = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(to)
+        .with_context(|| format!("writing {}", to.display()))?;
+    std::io::copy(&mut file.take(size), &mut out)
+        .with_context(|| format!("copying {}", from.display()))?;
     Ok(())
 }
 
@@ -116,8 +256,15 @@ fn folders(top: &Path) -> Vec<PathBuf> {
     out
 }
 
-/// Whether `manifest` is the manifest of the package `lab`.
+/// Whether `manifest` is the manifest of the package `lab` (a regular file of a manifest's
+/// size: the grader reads nothing else while it looks).
 fn names_package(manifest: &Path, lab: &str) -> bool {
+    let Ok(meta) = std::fs::symlink_metadata(manifest) else {
+        return false;
+    };
+    if !meta.is_file() || meta.len() > MANIFEST_MAX {
+        return false;
+    }
     let Ok(text) = std::fs::read_to_string(manifest) else {
         return false;
     };
@@ -200,7 +347,7 @@ fn relative(top: &Path, path: &Path) -> String {
     }
 }
 
-/// Every file below `dir`, as `/`-separated paths relative to it, sorted.
+/// Every regular file below `dir`, as `/`-separated paths relative to it, sorted.
 pub fn files(dir: &Path) -> Vec<String> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
@@ -209,11 +356,13 @@ pub fn files(dir: &Path) -> Vec<String> {
             continue;
         };
         for entry in entries.flatten() {
-            let path = entry.path();
-            if path.is_dir() {
-                stack.push(path);
-            } else if path.is_file() {
-                out.push(relative(dir, &path));
+            let Ok(kind) = entry.file_type() else {
+                continue;
+            };
+            if kind.is_dir() {
+                stack.push(entry.path());
+            } else if kind.is_file() {
+                out.push(relative(dir, &entry.path()));
             }
         }
     }
@@ -221,96 +370,121 @@ pub fn files(dir: &Path) -> Vec<String> {
     out
 }
 
-/// The line where a file's own test module begins: `#[cfg(test)]` followed by `mod tests {` (or
-/// `pub(crate) mod tests {`). By the course's convention it is the last item of the file.
-fn tests_start(text: &str) -> Option<usize> {
-    let lines: Vec<&str> = text.lines().collect();
-    (0..lines.len().saturating_sub(1)).rev().find(|&i| {
-        lines[i].trim() == "#[cfg(test)]"
-            && matches!(
-                lines[i + 1].trim(),
-                "mod tests {" | "pub(crate) mod tests {" | "pub mod tests {"
-            )
-    })
-}
-
-/// The student's `student` source with its test module replaced by the course's (the one that
-/// ends `course`); a file without one gets the course's appended. A course file without a test
-/// module leaves the student's text as it is.
-pub fn with_course_tests(student: &str, course: &str) -> String {
-    let Some(start) = tests_start(course) else {
-        return student.to_string();
-    };
-    let course_tests: Vec<&str> = course.lines().skip(start).collect();
-    let own: Vec<&str> = match tests_start(student) {
-        Some(end) => student.lines().take(end).collect(),
-        None => student.lines().collect(),
-    };
-    let mut out = own.join("\n");
-    out = out.trim_end().to_string();
-    out.push_str("\n\n");
-    out.push_str(&course_tests.join("\n"));
-    out.push('\n');
-    out
-}
-
-/// What installing a submission noticed, for the report.
+/// What laying a hand-in out noticed, and where its course tests mark their ends.
 #[derive(Debug, Default)]
 pub struct Installed {
-    /// The starter's source files the submission does not have.
+    /// The course's source files (with a task) the hand-in does not have.
     pub missing: Vec<String>,
-    /// Source files whose test module was replaced by the course's.
+    /// Source files whose own test module was replaced by the course's.
     pub tests_replaced: Vec<String>,
-    /// Whether the submission brought its own shaders.
+    /// Files without a task that the hand-in changed: the course's copy was compiled.
+    pub course_files_kept: Vec<String>,
+    /// Whether the hand-in brought its own shaders.
     pub own_shaders: bool,
+    /// The hand-in's own Rust sources (`src/...`) as it wrote them, for the scan.
+    pub sources: Vec<(String, String)>,
+    /// Per source file with the course's tests appended (`src/line.rs`): the tests' marks, and the
+    /// line where the course's part begins.
+    pub marks: BTreeMap<String, (u32, BTreeMap<String, Vec<Marks>>)>,
 }
 
-/// Puts a submission into the grading workspace `work`: `crates/<lab>/` becomes the course's
-/// crate (`course` is the starter workspace it was made from) with the student's `src/`, each
-/// source file keeping the course's tests; `shaders/<lab>/` the course's shaders with the
-/// student's laid over them.
-pub fn install(found: &Found, course: &Path, work: &Path, lab: &str) -> Result<Installed> {
-    let crate_dir = work.join("crates").join(lab);
-    if crate_dir.exists() {
-        std::fs::remove_dir_all(&crate_dir)
-            .with_context(|| format!("clearing {}", crate_dir.display()))?;
-    }
-    let course_crate = course.join("crates").join(lab);
-    copy_dir(&course_crate, &crate_dir)?;
-    let src = crate_dir.join("src");
+/// The parts of the course a hand-in is laid over.
+pub struct Course<'a> {
+    /// The lab's name.
+    pub lab: &'a str,
+    /// The solution's lab crate (which files have tasks, and their test modules).
+    pub solution: &'a Path,
+    /// The grading workspace's lab crate, its tests instrumented.
+    pub krate: &'a Path,
+    /// The grading workspace's `shaders/<lab>/`, when it has one.
+    pub shaders: Option<&'a Path>,
+}
+
+/// Lays the hand-in `found` out in `into` as the grader compiles it: `into/crate/` (the course's
+/// crate with the hand-in's `src/`, each source file with a task keeping the course's test module
+/// and each file without one the course's) and `into/shaders/` (the course's with the hand-in's
+/// laid over them).
+pub fn install(found: &Found, course: &Course, into: &Path) -> Result<Installed> {
+    let krate = into.join("crate");
+    crate::files::copy_dir(course.krate, &krate)?;
+    let src = krate.join("src");
     std::fs::remove_dir_all(&src).with_context(|| format!("clearing {}", src.display()))?;
-    copy_dir(&found.krate.join("src"), &src)?;
+    std::fs::create_dir_all(&src)?;
 
     let mut installed = Installed::default();
-    let theirs = files(&src);
-    for file in files(&course_crate.join("src")) {
-        if !theirs.contains(&file) {
+    let theirs: Vec<String> = files(&found.krate.join("src"));
+    let course_files: Vec<String> = files(&course.krate.join("src"));
+    for file in &course_files {
+        let solution = std::fs::read_to_string(course.solution.join("src").join(file))
+            .with_context(|| format!("reading the solution's src/{file}"))?;
+        let has_task = file.ends_with(".rs")
+            && crate::starter::has_regions(&format!("src/{file}"), &solution)?;
+        let target = src.join(file);
+        if let Some(parent) = target.parent() {
+            std::fs::create_dir_all(parent)?;
+        }
+        if !has_task {
+            std::fs::copy(course.krate.join("src").join(file), &target)?;
+            let course_text = std::fs::read(course.solution.join("src").join(file))?;
+            let student = found.krate.join("src").join(file);
+            if theirs.contains(file)
+                && std::fs::read(&student).ok().as_deref() != Some(&course_text[..])
+            {
+                installed.course_files_kept.push(format!("src/{file}"));
+            }
+            continue;
+        }
+        if !theirs.contains(file) {
             installed.missing.push(format!("src/{file}"));
             continue;
         }
-        if !file.ends_with(".rs") {
-            continue;
+        let bytes = std::fs::read(found.krate.join("src").join(file))?;
+        let student = String::from_utf8_lossy(&bytes).into_owned();
+        let shown = format!("src/{file}");
+        match combine(
+            &format!("crates/{}/src/{file}", course.lab),
+            &student,
+            &solution,
+        )? {
+            Some(combined) => {
+                if combined.replaced_own_tests {
+                    installed.tests_replaced.push(shown.clone());
+                }
+                installed
+                    .marks
+                    .insert(shown.clone(), (combined.course_from_line, combined.marks));
+                std::fs::write(&target, combined.text)?;
+                installed.sources.push((shown, combined.own));
+            }
+            None => {
+                std::fs::write(&target, &bytes)?;
+                installed.sources.push((shown, student));
+            }
         }
-        let course_text = std::fs::read_to_string(course_crate.join("src").join(&file))?;
-        let path = src.join(&file);
-        let student_text = String::from_utf8_lossy(&std::fs::read(&path)?).into_owned();
-        let graded = with_course_tests(&student_text, &course_text);
-        if graded != student_text {
-            installed.tests_replaced.push(format!("src/{file}"));
-            std::fs::write(&path, graded)?;
+    }
+    // The hand-in's own files (modules of its own, data): as they are.
+    for file in theirs.iter().filter(|f| !course_files.contains(f)) {
+        let target = src.join(file);
+        if let Some(parent) = target.parent() {
+            std::fs::create_dir_all(parent)?;
         }
+        let bytes = std::fs::read(found.krate.join("src").join(file))?;
+        if file.ends_with(".rs") {
+            installed.sources.push((
+                format!("src/{file}"),
+                String::from_utf8_lossy(&bytes).into_owned(),
+            ));
+        }
+        std::fs::write(&target, bytes)?;
     }
 
-    let shaders = work.join("shaders").join(lab);
-    if shaders.exists() {
-        std::fs::remove_dir_all(&shaders)?;
-    }
-    let course_shaders = course.join("shaders").join(lab);
-    if course_shaders.is_dir() {
-        copy_dir(&course_shaders, &shaders)?;
+    let shaders = into.join("shaders");
+    std::fs::create_dir_all(&shaders)?;
+    if let Some(course_shaders) = course.shaders {
+        crate::files::copy_dir(course_shaders, &shaders)?;
     }
     if let Some(own) = &found.shaders {
-        copy_dir(own, &shaders)?;
+        crate::files::copy_dir(own, &shaders)?;
         installed.own_shaders = true;
     }
     Ok(installed)
@@ -353,6 +527,50 @@ mod tests {
     }
 
     #[test]
+    fn an_entry_of_one_name_twice_refuses_the_zip() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let archive = dir.path().join("twice.zip");
+        // Writers refuse a second entry of one name; a zip's names are not checksummed.
+        zip_of(
+            &archive,
+            &[("h/src/lib.rs", "one"), ("h/src/lib.rX", "two")],
+        );
+        let mut bytes = std::fs::read(&archive).unwrap();
+        let hits: Vec<usize> = bytes
+            .windows(6)
+            .enumerate()
+            .filter(|(_, w)| *w == b"lib.rX")
+            .map(|(i, _)| i)
+            .collect();
+        assert_eq!(hits.len(), 2, "the local header and the central directory");
+        for i in hits {
+            bytes[i + 5] = b's';
+        }
+        std::fs::write(&archive, bytes).unwrap();
+        let into = dir.path().join("into");
+        let err = unzip(&archive, &into).expect_err("twice").to_string();
+        assert!(err.contains("twice"), "{err}");
+        assert!(!into.exists());
+    }
+
+    #[test]
+    fn an_entry_twice_or_in_two_cases_refuses_the_zip() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        for (a, b) in [
+            ("h/src/Lib.rs", "h/src/lib.rs"),
+            // Precomposed and decomposed č.
+            ("h/src/\u{10d}.rs", "h/src/c\u{30c}.rs"),
+        ] {
+            let archive = dir.path().join("twice.zip");
+            zip_of(&archive, &[(a, "first"), (b, "second")]);
+            let into = dir.path().join("into");
+            let err = unzip(&archive, &into).expect_err(b).to_string();
+            assert!(err.contains("twice"), "{a} {b}: {err}");
+            assert!(!into.exists());
+        }
+    }
+
+    #[test]
     fn a_good_zip_unpacks_and_its_crate_is_found_one_folder_down() {
         let dir = tempfile::tempdir().expect("temp dir");
         let archive = dir.path().join("Ivana Horvat-Šimić.zip");
@@ -389,21 +607,30 @@ mod tests {
         assert!(err.contains("a, b"), "{err}");
     }
 
+    #[cfg(unix)]
     #[test]
-    fn the_course_test_module_replaces_the_students() {
-        let course = "fn f() {}\n\n#[cfg(test)]\nmod tests {\n    #[test]\n    fn real() {}\n}\n";
-        let student =
-            "fn f() { 1; }\n\n#[cfg(test)]\nmod tests {\n    #[test]\n    fn fake() {}\n}\n";
-        let graded = with_course_tests(student, course);
-        assert!(graded.starts_with("fn f() { 1; }\n\n#[cfg(test)]\nmod tests {"));
-        assert!(
-            graded.contains("fn real()") && !graded.contains("fn fake()"),
-            "{graded}"
-        );
-        // A student who deleted the tests gets them back; other test modules stay theirs.
-        let bare = "fn f() {}\n#[cfg(test)]\nmod walk_tests {}\n";
-        let graded = with_course_tests(bare, course);
-        assert!(graded.contains("mod walk_tests {}") && graded.contains("fn real()"));
-        assert_eq!(with_course_tests(student, "fn f() {}\n"), student);
+    fn a_folder_is_copied_without_links_build_outputs_or_hidden_folders() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let hand_in = dir.path().join("Ana");
+        std::fs::create_dir_all(hand_in.join("src")).unwrap();
+        std::fs::create_dir_all(hand_in.join("target/debug")).unwrap();
+        std::fs::create_dir_all(hand_in.join(".git")).unwrap();
+        std::fs::write(hand_in.join("src/lib.rs"), "pub fn f() {}\n").unwrap();
+        std::fs::write(hand_in.join("target/debug/big"), "x").unwrap();
+        std::fs::write(hand_in.join(".git/HEAD"), "x").unwrap();
+        let copy = dir.path().join("copy");
+        copy_folder(&hand_in, &copy).expect("copies");
+        assert_eq!(files(&copy), ["src/lib.rs"]);
+
+        // A link to a classmate's folder (or anything of the teacher's) refuses the hand-in.
+        let classmate = dir.path().join("Marko/src");
+        std::fs::create_dir_all(&classmate).unwrap();
+        std::fs::write(classmate.join("lib.rs"), "pub fn solved() {}\n").unwrap();
+        std::fs::remove_dir_all(hand_in.join("src")).unwrap();
+        std::os::unix::fs::symlink(&classmate, hand_in.join("src")).unwrap();
+        let err = copy_folder(&hand_in, &dir.path().join("copy2"))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("symbolic link"), "{err}");
     }
 }

@@ -1,0 +1,241 @@
+//! The hand-ins' target directories. The course's dependencies (irg-core, the earlier labs, every
+//! crate of the registry) are built once per grading run, by the course's own code, into a base
+//! directory that no hand-in can write: a hand-in's build runs in a fresh target directory whose
+//! entries are links into the base (read-only in the sandbox), except the graded lab's own, which
+//! the hand-in's build makes anew. So no hand-in's build or tests can change what the next is
+//! built with, and none pays for the dependencies again.
+//!
+//! Cargo finds a dependency fresh by its fingerprint (a hash of its package, features and
+//! profile) and by the times of its files: the base is built after the grading workspace is laid
+//! out, and the hand-in's lab crate is written after the base, so every file cargo compares is as
+//! new as it must be.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+
+/// Folders of a profile's build directory whose entries are linked one by one.
+const LINKED: &[&str] = &["deps", "build", ".fingerprint"];
+
+/// What of the base belongs to the graded lab, and is left out of every hand-in's target.
+#[derive(Debug, Default)]
+pub struct Own {
+    /// Hashes of the lab's units (`-<hash>` in their file names).
+    pub hashes: BTreeSet<String>,
+    /// The crate names of the lab's targets (`vjezba1`, `headless`): a binary's messages name
+    /// only its copy outside `deps/`, so its `deps/<name>-<hash>` is known by the name.
+    pub targets: BTreeSet<String>,
+    /// The lab's package name (`.fingerprint/<name>-<hash>`, `build/<name>-<hash>`).
+    pub package: String,
+}
+
+impl Own {
+    /// The lab's units in cargo's JSON messages of the base's build (`manifest` the lab's
+    /// manifest as the build saw it).
+    pub fn from_messages(messages: &str, manifest: &Path, package: &str) -> Own {
+        let mut own = Own {
+            package: package.to_string(),
+            ..Own::default()
+        };
+        for line in messages.lines() {
+            let Ok(message) = serde_json::from_str::<serde_json::Value>(line) else {
+                continue;
+            };
+            let ours = message["manifest_path"]
+                .as_str()
+                .is_some_and(|p| Path::new(p) == manifest);
+            if message["reason"] != "compiler-artifact" || !ours {
+                continue;
+            }
+            if let Some(name) = message["target"]["name"].as_str() {
+                own.targets.insert(name.replace('-', "_"));
+            }
+            let names = message["filenames"].as_array().into_iter().flatten();
+            for name in names.filter_map(|n| n.as_str()) {
+                if let Some(hash) = hash_of(name) {
+                    own.hashes.insert(hash.to_string());
+                }
+            }
+        }
+        own
+    }
+
+    fn owns(&self, folder: &str, name: &str) -> bool {
+        match folder {
+            "deps" => {
+                let of_target = |unit: &str| {
+                    self.targets.iter().any(|t| {
+                        unit.strip_prefix(t.as_str())
+                            .and_then(|rest| rest.strip_prefix('-'))
+                            .is_some_and(|rest| is_hash(rest.split('.').next().unwrap_or("")))
+                    })
+                };
+                hash_of(name).is_some_and(|h| self.hashes.contains(h))
+                    || of_target(name)
+                    || name.strip_prefix("lib").is_some_and(of_target)
+            }
+            _ => name
+                .strip_prefix(&self.package)
+                .and_then(|rest| rest.strip_prefix('-'))
+                .is_some_and(is_hash),
+        }
+    }
+}
+
+fn is_hash(text: &str) -> bool {
+    text.len() == 16 && text.bytes().all(|b| b.is_ascii_hexdigit())
+}
+
+/// The `-<16 hex>` of a unit's file name (`libvjezba1-0123456789abcdef.rlib`,
+/// `headless-0123456789abcdef`, `vjezba1-0123456789abcdef.d`).
+fn hash_of(path: &str) -> Option<&str> {
+    let name = Path::new(path).file_name()?.to_str()?;
+    let stem = name.split('.').next()?;
+    let (_, hash) = stem.rsplit_once('-')?;
+    is_hash(hash).then_some(hash)
+}
+
+/// Makes `target` (new) a target directory for one hand-in: for each of the base's profile
+/// folders, every entry of `deps/`, `build/` and `.fingerprint/` but the lab's is a link to where
+/// the step sees the base (`base_seen`).
+#[cfg(unix)]
+pub fn lay_out(base: &Path, base_seen: &Path, own: &Own, target: &Path) -> Result<()> {
+    std::fs::create_dir(target).with_context(|| format!("creating {}", target.display()))?;
+    let Ok(profiles) = std::fs::read_dir(base) else {
+        return Ok(());
+    };
+    for profile in profiles.flatten() {
+        if !profile.file_type()?.is_dir() {
+            continue;
+        }
+        let profile_name = profile.file_name();
+        for folder in LINKED {
+            let from = profile.path().join(folder);
+            let Ok(entries) = std::fs::read_dir(&from) else {
+                continue;
+            };
+            let into = target.join(&profile_name).join(folder);
+            std::fs::create_dir_all(&into)?;
+            for entry in entries.flatten() {
+                let name = entry.file_name();
+                let Some(text) = name.to_str() else { continue };
+                if own.owns(folder, text) {
+                    continue;
+                }
+                let seen: PathBuf = base_seen.join(&profile_name).join(folder).join(&name);
+                std::os::unix::fs::symlink(&seen, into.join(&name))
+                    .with_context(|| format!("linking {}", into.join(&name).display()))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(not(unix))]
+pub fn lay_out(_base: &Path, _base_seen: &Path, _own: &Own, _target: &Path) -> Result<()> {
+    anyhow::bail!("the grader needs a Unix system")
+}
+
+/// What the base holds: every file's path, size and modification time (and, on Unix, its inode's
+/// change time, which no process can set back). A hand-in that changed the base would change this.
+#[derive(Debug, PartialEq)]
+pub struct Snapshot(Vec<(PathBuf, u64, Option<std::time::SystemTime>, i64)>);
+
+impl Snapshot {
+    pub fn of(base: &Path) -> Result<Snapshot> {
+        let mut files = Vec::new();
+        let mut stack = vec![base.to_path_buf()];
+        while let Some(dir) = stack.pop() {
+            for entry in
+                std::fs::read_dir(&dir).with_context(|| format!("reading {}", dir.display()))?
+            {
+                let entry = entry?;
+                let meta = entry.metadata()?;
+                if meta.is_dir() {
+                    stack.push(entry.path());
+                    continue;
+                }
+                #[cfg(unix)]
+                let changed = std::os::unix::fs::MetadataExt::ctime(&meta);
+                #[cfg(not(unix))]
+                let changed = 0;
+                files.push((entry.path(), meta.len(), meta.modified().ok(), changed));
+            }
+        }
+        files.sort();
+        Ok(Snapshot(files))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_labs_units_are_known_by_their_hashes_and_package() {
+        let manifest = "/irg/work/crates/vjezba1/Cargo.toml";
+        let messages = [
+            r#"{"reason":"compiler-artifact","manifest_path":"/irg/work/crates/irg-core/Cargo.toml","filenames":["/irg/target/debug/deps/libirg_core-aaaaaaaaaaaaaaaa.rlib"]}"#,
+            r#"{"reason":"compiler-artifact","manifest_path":"/irg/work/crates/vjezba1/Cargo.toml","filenames":["/irg/target/debug/deps/libvjezba1-0123456789abcdef.rlib","/irg/target/debug/deps/libvjezba1-0123456789abcdef.rmeta"]}"#,
+            r#"{"reason":"compiler-artifact","manifest_path":"/irg/work/crates/vjezba1/Cargo.toml","target":{"name":"headless"},"filenames":["/irg/target/debug/deps/headless-fedcba9876543210"]}"#,
+            r#"{"reason":"compiler-artifact","manifest_path":"/irg/work/crates/vjezba1/Cargo.toml","target":{"name":"vjezba1"},"filenames":["/irg/target/debug/vjezba1"]}"#,
+            "not json",
+        ]
+        .join("\n");
+        let own = Own::from_messages(&messages, Path::new(manifest), "vjezba1");
+        assert_eq!(own.hashes.len(), 2);
+        assert!(own.owns("deps", "headless-fedcba9876543210.d"));
+        // The binary's own copy in deps/ is known by its name only.
+        assert!(own.owns("deps", "vjezba1-5555555555555555"));
+        assert!(own.owns("deps", "vjezba1-5555555555555555.d"));
+        assert!(!own.owns("deps", "vjezba10-5555555555555555"));
+        assert!(!own.owns("deps", "libvjezba10-5555555555555555.rlib"));
+        assert!(own.owns("deps", "libvjezba1-0123456789abcdef.rlib"));
+        assert!(!own.owns("deps", "libirg_core-aaaaaaaaaaaaaaaa.rlib"));
+        assert!(own.owns(".fingerprint", "vjezba1-1111111111111111"));
+        assert!(!own.owns(".fingerprint", "vjezba10-1111111111111111"));
+        assert!(!own.owns("build", "vjezba1-notahash"));
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_hand_ins_target_links_all_but_the_labs_own() {
+        let dir = tempfile::tempdir().unwrap();
+        let base = dir.path().join("base");
+        for file in [
+            "debug/deps/libglam-aaaaaaaaaaaaaaaa.rlib",
+            "debug/deps/libvjezba1-0123456789abcdef.rlib",
+            "debug/.fingerprint/glam-aaaaaaaaaaaaaaaa/lib-glam",
+            "debug/.fingerprint/vjezba1-0123456789abcdef/lib-vjezba1",
+            "debug/vjezba1",
+        ] {
+            let path = base.join(file);
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(path, "x").unwrap();
+        }
+        let mut own = Own {
+            package: "vjezba1".into(),
+            ..Own::default()
+        };
+        own.hashes.insert("0123456789abcdef".into());
+        let target = dir.path().join("t");
+        lay_out(&base, Path::new("/irg/base"), &own, &target).unwrap();
+        let link = target.join("debug/deps/libglam-aaaaaaaaaaaaaaaa.rlib");
+        assert_eq!(
+            std::fs::read_link(&link).unwrap(),
+            Path::new("/irg/base/debug/deps/libglam-aaaaaaaaaaaaaaaa.rlib")
+        );
+        assert!(target
+            .join("debug/.fingerprint/glam-aaaaaaaaaaaaaaaa")
+            .is_symlink());
+        assert!(!target
+            .join("debug/deps/libvjezba1-0123456789abcdef.rlib")
+            .exists());
+        assert!(!target
+            .join("debug/.fingerprint/vjezba1-0123456789abcdef")
+            .exists());
+        // Top-level outputs are the hand-in build's own.
+        assert!(!target.join("debug/vjezba1").exists());
+    }
+}
