@@ -6,6 +6,7 @@ mod bench;
 mod bless;
 mod cargo;
 mod check;
+mod classroom; // teacher only
 mod course;
 mod dist;
 mod doctor;

@@ -48,6 +48,7 @@ const TEACHER_ONLY: &[&str] = &[
     "xtask/src/grade_check/",
     "xtask/src/starter.rs",
     "xtask/src/starter_readme.rs",
+    "xtask/src/classroom.rs",
     "xtask/src/starter_check.rs",
     "xtask/src/gallery.rs",
     "xtask/src/scenario.rs",
@@ -463,6 +464,14 @@ pub fn generate(root: &Path, out: &Path, labs: &[&'static Lab]) -> Result<()> {
         });
     std::fs::write(out.join("README.md"), student_readme)
         .with_context(|| format!("writing {}", out.join("README.md").display()))?;
+    let packages = crate::classroom::debian_packages(&teacher_readme)
+        .context("README.md has no `- **Debian/Ubuntu**: `sudo apt-get install ...`` line")?;
+    let workflow = out.join(crate::classroom::PATH);
+    if let Some(dir) = workflow.parent() {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    std::fs::write(&workflow, crate::classroom::workflow(labs, &packages))
+        .with_context(|| format!("writing {}", workflow.display()))?;
 
     println!(
         "starter: {} files into {}; {} regions in {} files replaced ({} labs stripped)",

@@ -38,22 +38,6 @@ fn tree(dir: &Path) -> Result<BTreeMap<PathBuf, Vec<u8>>> {
     Ok(files)
 }
 
-/// `test NAME ... ok|FAILED` lines of libtest's output, as (name, passed).
-fn test_results(stdout: &str) -> Vec<(String, bool)> {
-    stdout
-        .lines()
-        .filter_map(|line| {
-            let rest = line.strip_prefix("test ")?;
-            let (name, outcome) = rest.rsplit_once(" ... ")?;
-            match outcome.trim() {
-                "ok" => Some((name.trim().to_string(), true)),
-                "FAILED" => Some((name.trim().to_string(), false)),
-                _ => None,
-            }
-        })
-        .collect()
-}
-
 pub fn run(root: &Path) -> Result<()> {
     let scratch = Scratch::new("irg-starter-check")?;
     let (a, b) = (scratch.path().join("a"), scratch.path().join("b"));
@@ -131,60 +115,98 @@ pub fn run(root: &Path) -> Result<()> {
         );
     }
 
-    println!("\n| lab | tests in the starter | failing on the starter | passing on the solution |");
-    println!("|---|---:|---:|---:|");
+    // The GitHub Classroom workflow the starter got, step by step, on both workspaces, run as
+    // Classroom's command grader runs it (a shell, a bare environment): a step passes by its exit
+    // code and earns its max-score.
+    let workflow_path = a.join(crate::classroom::PATH);
+    let workflow = std::fs::read_to_string(&workflow_path)
+        .with_context(|| format!("reading {}", workflow_path.display()))?;
+    let steps = crate::classroom::read(&workflow);
+    println!("\n| lab | Classroom steps | points on the solution | on the starter | required tasks failing on the starter |");
+    println!("|---|---:|---:|---:|---:|");
     let mut problems = Vec::new();
-    for lab in LABS {
-        let tests = |dir: &Path, target: &Path, which: &str| -> Result<Vec<(String, bool)>> {
-            let output = cargo_in(dir, target)
-                .args(["test", "--locked", "--no-fail-fast", "-p", lab.name])
-                .output()
-                .with_context(|| format!("running the tests of {} ({which})", lab.name))?;
-            Ok(test_results(&String::from_utf8_lossy(&output.stdout)))
-        };
-        let solved = tests(root, &solution_target, "solution")?;
-        let results = tests(&a, &target, "starter")?;
-        let failing: Vec<&str> = results
+    for lab in LABS.iter().filter(|l| !l.tasks.is_empty()) {
+        let prefix = format!("cargo xtask check {} ", lab.name);
+        let lab_steps: Vec<&crate::classroom::Step> = steps
             .iter()
-            .filter(|(_, ok)| !ok)
-            .map(|(n, _)| n.as_str())
+            .filter(|s| s.command.starts_with(&prefix))
             .collect();
-        let passing_solved = solved.iter().filter(|(_, ok)| *ok).count();
-        println!(
-            "| {} | {} | {} | {} |",
-            lab.name,
-            results.len(),
-            failing.len(),
-            passing_solved
-        );
-        if passing_solved != solved.len() {
+        if lab_steps.len() != lab.tasks.len() {
             problems.push(format!(
-                "{}: only {passing_solved} of {} tests pass on the solution",
+                "{}: the workflow has {} steps for {} tasks",
                 lab.name,
-                solved.len()
+                lab_steps.len(),
+                lab.tasks.len()
             ));
         }
+        let mut points = [0u32; 2];
+        let mut required_failing = 0;
+        for (i, step) in lab_steps.iter().enumerate() {
+            for (w, (dir, target)) in [(root, &solution_target), (a.as_path(), &target)]
+                .into_iter()
+                .enumerate()
+            {
+                let passed = classroom_step(dir, target, &step.command)?;
+                if passed {
+                    points[w] += step.max_score;
+                }
+                let required = lab.tasks.get(i).is_some_and(|t| t.tenths.is_none());
+                if w == 1 && required && !passed {
+                    required_failing += 1;
+                }
+                problems.extend(step_problem(lab, i, w == 1, passed));
+            }
+        }
+        println!(
+            "| {} | {} | {} | {} | {required_failing} |",
+            lab.name,
+            lab_steps.len(),
+            points[0],
+            points[1]
+        );
         // A test may only be missing from the starter because it sits inside a solution region
         // (a check of the solution's own helper); every starter test is one of the solution's.
-        let solved_names: Vec<&str> = solved.iter().map(|(n, _)| n.as_str()).collect();
-        if let Some((stray, _)) = results
-            .iter()
-            .find(|(n, _)| !solved_names.contains(&n.as_str()))
+        let solved = test_names(root, &solution_target, lab)?;
+        if let Some(stray) = test_names(&a, &target, lab)?
+            .into_iter()
+            .find(|n| !solved.contains(n))
         {
             problems.push(format!(
                 "{}: the starter has a test the solution lacks: {stray}",
                 lab.name
             ));
         }
-        problems.extend(unchecked_tasks(lab, &failing));
     }
     if !problems.is_empty() {
         bail!(
-            "the starter's acceptance tests miss tasks:\n{}",
+            "the starter's Classroom steps do not grade as the course does:\n{}",
             problems.join("\n")
         );
     }
-    println!("\nstarter-check: every required task has a test that fails on the starter");
+    println!("\nstarter-check: every Classroom step passes on the solution, and on the starter none does");
+    // The student's own check, whole, on one lab: all passes on the solution; on the starter it
+    // fails and says where each TODO of a required task is.
+    let lab1 = "vjezba1";
+    let solved = cargo_in(root, &solution_target)
+        .args(["xtask", "check", lab1])
+        .output()
+        .context("running cargo xtask check on the solution")?;
+    let starter = cargo_in(&a, &target)
+        .args(["xtask", "check", lab1])
+        .output()
+        .context("running cargo xtask check on the starter")?;
+    let said = String::from_utf8_lossy(&starter.stdout);
+    if !solved.status.success()
+        || starter.status.success()
+        || !said.contains(&format!("write it at crates/{lab1}/src/line.rs:"))
+    {
+        bail!(
+            "cargo xtask check {lab1}: on the solution {}, on the starter {} and it says:\n{said}",
+            solved.status,
+            starter.status
+        );
+    }
+    println!("starter-check: cargo xtask check {lab1} passes on the solution and names the TODOs on the starter");
     // The template's own tests know nothing of the labs' solutions: they pass for students too.
     checked(
         {
@@ -207,21 +229,63 @@ pub fn run(root: &Path) -> Result<()> {
     Ok(())
 }
 
-/// The required tasks of `lab` none of whose tests is among `failing` (the starter's failures):
-/// a task the starter would hand out as done.
-fn unchecked_tasks(lab: &Lab, failing: &[&str]) -> Vec<String> {
-    lab.tasks
-        .iter()
-        .filter(|task| task.tenths.is_none() && !task.tests.iter().any(|t| failing.contains(t)))
-        .map(|task| {
-            format!(
-                "{}: no test of the required task \"{}\" fails on the starter (its tests: {})",
-                lab.name,
-                task.what,
-                task.tests.join(", ")
-            )
-        })
-        .collect()
+/// Runs a Classroom step's `command` in the workspace `dir` (building into `target`) as the
+/// command grader does: through a shell, with only PATH and HOME of the environment (and where
+/// rustup and cargo keep their files); whether it passed.
+fn classroom_step(dir: &Path, target: &Path, command: &str) -> Result<bool> {
+    let mut shell = Command::new("sh");
+    shell.args(["-c", command]).current_dir(dir).env_clear();
+    for key in [
+        "PATH",
+        "HOME",
+        "CARGO_HOME",
+        "RUSTUP_HOME",
+        "RUSTUP_TOOLCHAIN",
+    ] {
+        if let Some(value) = std::env::var_os(key) {
+            shell.env(key, value);
+        }
+    }
+    shell.env("CARGO_TARGET_DIR", target);
+    let output = shell
+        .output()
+        .with_context(|| format!("running `{command}` in {}", dir.display()))?;
+    Ok(output.status.success())
+}
+
+/// The tests of `lab`'s test binaries in the workspace `dir`.
+fn test_names(dir: &Path, target: &Path, lab: &Lab) -> Result<Vec<String>> {
+    let output = cargo_in(dir, target)
+        .args([
+            "test", "--locked", "-p", lab.name, "--", "--list", "--format", "terse",
+        ])
+        .output()
+        .with_context(|| format!("listing the tests of {}", lab.name))?;
+    Ok(String::from_utf8_lossy(&output.stdout)
+        .lines()
+        .filter_map(|l| l.strip_suffix(": test"))
+        .map(str::to_string)
+        .collect())
+}
+
+/// What is wrong with a Classroom step of `lab`'s task `index` that `passed` (or not) on the
+/// solution or on the starter: a step that fails on the solution, and one that passes on the
+/// starter (a required task handed out as done, or an extra's points for nothing).
+fn step_problem(lab: &Lab, index: usize, on_starter: bool, passed: bool) -> Option<String> {
+    let task = lab.tasks.get(index)?;
+    let tag = crate::check::tag(lab, index);
+    match (on_starter, passed) {
+        (false, false) => Some(format!("{} {tag} fails on the solution", lab.name)),
+        (true, true) if task.tenths.is_none() => Some(format!(
+            "{} {tag} passes on the starter: the required task \"{}\" is handed out as done",
+            lab.name, task.what
+        )),
+        (true, true) => Some(format!(
+            "{} {tag} passes on the starter: the points of \"{}\" for nothing",
+            lab.name, task.what
+        )),
+        _ => None,
+    }
 }
 
 #[cfg(test)]
@@ -230,7 +294,7 @@ mod tests {
     use crate::course::Task;
 
     #[test]
-    fn a_required_task_needs_a_failing_test_and_an_extra_does_not() {
+    fn a_step_passes_on_the_solution_and_none_on_the_starter() {
         let lab = Lab {
             name: "vjezba1",
             chapter: "",
@@ -239,7 +303,7 @@ mod tests {
                 Task {
                     what: "lines",
                     tenths: None,
-                    tests: &["lines_are_blue", "line::tests::octants"],
+                    tests: &["lines_are_blue"],
                     section: None,
                     todos: &[],
                 },
@@ -254,19 +318,12 @@ mod tests {
             extras_max_tenths: None,
             scenarios: &[],
         };
-        assert!(unchecked_tasks(&lab, &["line::tests::octants"]).is_empty());
-        let missed = unchecked_tasks(&lab, &["integer", "something_else"]);
-        assert_eq!(missed.len(), 1);
-        assert!(missed[0].contains("required task \"lines\""), "{missed:?}");
-    }
-
-    #[test]
-    fn libtest_lines_are_read() {
-        let out = "running 3 tests\ntest a::b ... ok\ntest c ... FAILED\ntest d ... ignored\n\
-                   test result: FAILED. 1 passed; 1 failed";
-        assert_eq!(
-            test_results(out),
-            vec![("a::b".to_string(), true), ("c".to_string(), false)]
-        );
+        assert_eq!(step_problem(&lab, 0, false, true), None);
+        assert_eq!(step_problem(&lab, 0, true, false), None);
+        assert!(step_problem(&lab, 0, false, false)
+            .is_some_and(|p| p.contains("R1 fails on the solution")));
+        assert!(step_problem(&lab, 0, true, true).is_some_and(|p| p.contains("handed out as done")));
+        assert!(step_problem(&lab, 1, true, true)
+            .is_some_and(|p| p.contains("E1 passes on the starter")));
     }
 }

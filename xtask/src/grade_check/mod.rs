@@ -147,6 +147,10 @@ pub struct Args {
     /// means per hand-in.
     #[arg(long, value_name = "N")]
     bench: Option<usize>,
+    /// Only these crafted hand-ins of lab 1 (their ids, comma-separated), and not lab 5a's: to see
+    /// one defence at work.
+    #[arg(long, value_delimiter = ',')]
+    only: Option<Vec<String>>,
 }
 
 /// Grades `n` generated hand-ins of lab 1 both ways and prints the mean time per hand-in.
@@ -230,6 +234,13 @@ pub fn run(root: &Path, args: &Args) -> Result<()> {
     let mut problems = markers.problems();
     graded?;
     problems.extend(craft::check_class(&out, &class)?);
+    if args.only.is_some() {
+        if !problems.is_empty() {
+            bail!("the grader graded wrongly:\n{}", problems.join("\n"));
+        }
+        println!("grade-check: the chosen hand-ins are graded as expected");
+        return Ok(());
+    }
     problems.extend(attacks::check_output(&out, &markers)?);
 
     // Lab 5a: E and Q swapped fails the key task and nothing else.
