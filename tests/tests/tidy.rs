@@ -435,6 +435,10 @@ const NOT_IN_REPOSITORY: &[(&str, &str)] = &[
         "-diff.png",
         "what a golden mismatch writes beside the reference",
     ),
+    (
+        "report.md",
+        "the page the grader writes for each hand-in",
+    ),
 ];
 
 #[test]

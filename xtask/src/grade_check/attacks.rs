@@ -386,8 +386,9 @@ fn replace_bytes(bytes: &[u8], from: &[u8], to: &[u8]) -> Vec<u8> {
 }
 
 /// What the run left outside the grading folder, or let through into the report: processes
-/// that escaped (killed here), the teacher's secret in any file, the report's own files.
-pub fn check_output(out: &Path, markers: &Markers) -> Result<Vec<String>> {
+/// that escaped (killed here), the teacher's secret in any file, the report's own files; with
+/// `whole_class`, also what the ids of the class did to the CSV and the folders.
+pub fn check_output(out: &Path, markers: &Markers, whole_class: bool) -> Result<Vec<String>> {
     let mut problems = Vec::new();
     let escaped = processes_with(&markers.token);
     if !escaped.is_empty() {
@@ -415,6 +416,9 @@ pub fn check_output(out: &Path, markers: &Markers) -> Result<Vec<String>> {
     let main = out.join("_reference/main.png");
     if image::open(&main).is_err() {
         problems.push(format!("{} is not the reference's picture", main.display()));
+    }
+    if !whole_class {
+        return Ok(problems);
     }
     let csv = std::fs::read_to_string(out.join("grades.csv")).unwrap_or_default();
     if !csv.contains("\"'=HYPERLINK(") {

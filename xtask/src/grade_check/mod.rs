@@ -234,6 +234,7 @@ pub fn run(root: &Path, args: &Args) -> Result<()> {
     let mut problems = markers.problems();
     graded?;
     problems.extend(craft::check_class(&out, &class)?);
+    problems.extend(attacks::check_output(&out, &markers, args.only.is_none())?);
     if args.only.is_some() {
         if !problems.is_empty() {
             bail!("the grader graded wrongly:\n{}", problems.join("\n"));
@@ -241,7 +242,6 @@ pub fn run(root: &Path, args: &Args) -> Result<()> {
         println!("grade-check: the chosen hand-ins are graded as expected");
         return Ok(());
     }
-    problems.extend(attacks::check_output(&out, &markers)?);
 
     // Lab 5a: E and Q swapped fails the key task and nothing else.
     let swapped = dir.join("vjezba5a/eq-swapped");
