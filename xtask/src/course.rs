@@ -138,10 +138,12 @@ pub const LABS: &[Lab] = &[
                with the same aspect ratio.",
         tasks: &[
             required(
-                "square viewports tiling the window (figure 5.1)",
+                "viewports of one aspect ratio tiling the window, no empty place (figure 5.1)",
                 &[
-                    "tests::tiling_is_square_and_largest_for_the_window",
-                    "key_t_tiles_with_square_viewports",
+                    "tests::tiling_of_known_windows",
+                    "tests::tiling_fills_any_window_with_one_aspect_ratio",
+                    "key_t_tiles_the_default_window_with_no_empty_place",
+                    "key_t_tiles_show_the_panels",
                 ],
             ),
         ],

@@ -1,6 +1,6 @@
 //! primjerOpenGL of the course template: five ways of getting triangles onto the screen, each in
-//! its own viewport, plus the "Priprema" of lab 5 (figure 5.1): a tiling in which every viewport is
-//! square, whatever the window's shape.
+//! its own viewport, plus the "Priprema" of lab 5 (figure 5.1): a tiling that fills the window, every
+//! viewport with the same aspect ratio, whatever the window's shape.
 
 use anyhow::Context as _;
 use irg_core::app::{Control, Ctx, Exercise, Input, Key};
@@ -28,38 +28,83 @@ pub fn grid_layout(width: u32, height: u32) -> [Viewport; PANELS] {
     [cell(0, 0), cell(1, 0), cell(2, 0), cell(0, 1), cell(1, 1)]
 }
 
-/// Lab 5's tiling: `n` square viewports (height / width equal for every one, so nothing is
-/// stretched) in the rows x columns that make them largest for this window, centred, filled row by
-/// row from the top-left.
-pub fn square_tiling(n: usize, width: u32, height: u32) -> Vec<Viewport> {
+/// Lab 5's tiling (5.2, "Priprema", figure 5.1): the `n` panels fill the whole window, no empty
+/// place left, every viewport with the same aspect ratio.
+///
+/// The panels go in lines: all `n` in one line, or the template's two lines of ceil(n / 2) and
+/// floor(n / 2) (three and two), the lines being rows or columns. Along a line of k panels each
+/// gets 1 / k of it; across, each line's share is proportional to 1 / k, which is what makes every
+/// viewport's ratio the same: (W / H) * sum(1 / k) for rows, (W / H) / sum(1 / k) for columns. Of
+/// these four layouts the one whose ratio is closest to 1 is taken (the panels draw in NDC, so a
+/// square viewport shows their triangles undistorted); on a tie the earlier of two rows, one row,
+/// two columns, one column. Rows fill from the top-left, columns from the top. Boundaries are
+/// rounded to whole pixels once, so the viewports cover every pixel exactly once and their ratios
+/// agree up to that rounding.
+pub fn tiling(n: usize, width: u32, height: u32) -> Vec<Viewport> {
     // BEGIN SOLUTION
-    // task: tile the window with n viewports of one aspect ratio, as figure 5.1 shows (lab 5, 5.2 Priprema)
+    // task: tile the window with the n panels, no empty place, every viewport of one aspect ratio, as figure 5.1 shows (lab 5, 5.2 Priprema)
     // starter: missing!();
     // starter: let _ = n;
     // starter: grid_layout(width, height).to_vec()
     let n = n.max(1) as u32;
-    let (cols, side) = (1..=n)
-        .map(|cols| {
-            let rows = n.div_ceil(cols);
-            (cols, (width / cols).min(height / rows))
-        })
-        // Largest side; on a tie the fewer columns (max_by_key keeps the last maximum, so reverse).
-        .rev()
-        .max_by_key(|&(_, side)| side)
-        .unwrap_or((1, width.min(height)));
-    let rows = n.div_ceil(cols);
-    let (x0, y0) = ((width - cols * side) / 2, (height - rows * side) / 2);
-    (0..n)
-        .map(|i| {
-            let (col, row_from_top) = (i % cols, i / cols);
-            Viewport {
-                x: (x0 + col * side) as i32,
-                y: (y0 + (rows - 1 - row_from_top) * side) as i32,
-                width: side as i32,
-                height: side as i32,
-            }
-        })
-        .collect()
+    let two = vec![n.div_ceil(2), n / 2];
+    let one = vec![n];
+    let window = f64::from(width.max(1)) / f64::from(height.max(1));
+    let share = |lines: &[u32]| lines.iter().map(|&k| 1.0 / f64::from(k)).sum::<f64>();
+    let layouts = [(true, &two), (true, &one), (false, &two), (false, &one)];
+    let distortion = |&(rows, lines): &(bool, &Vec<u32>)| {
+        // A line of zero panels (n = 1) is no layout.
+        if lines.contains(&0) {
+            return f64::INFINITY;
+        }
+        let ratio = if rows {
+            window * share(lines)
+        } else {
+            window / share(lines)
+        };
+        ratio.ln().abs()
+    };
+    let mut best = layouts[0];
+    for layout in layouts {
+        if distortion(&layout) < distortion(&best) - 1e-9 {
+            best = layout;
+        }
+    }
+    let (rows, lines) = best;
+    let (stacked, along) = if rows {
+        (height, width)
+    } else {
+        (width, height)
+    };
+    let total = share(lines);
+    let mut edge = 0.0;
+    let mut out = Vec::new();
+    for &k in lines {
+        let start = (edge / total * f64::from(stacked)).round() as i32;
+        edge += 1.0 / f64::from(k);
+        let end = (edge / total * f64::from(stacked)).round() as i32;
+        for j in 0..k {
+            let from = (u64::from(along) * u64::from(j) / u64::from(k)) as i32;
+            let to = (u64::from(along) * u64::from(j + 1) / u64::from(k)) as i32;
+            // Lines and panels are counted from the top; GL's y from the bottom.
+            out.push(if rows {
+                Viewport {
+                    x: from,
+                    y: height as i32 - end,
+                    width: to - from,
+                    height: end - start,
+                }
+            } else {
+                Viewport {
+                    x: start,
+                    y: height as i32 - to,
+                    width: end - start,
+                    height: to - from,
+                }
+            });
+        }
+    }
+    out
     // END SOLUTION
 }
 
@@ -94,7 +139,7 @@ pub struct PrimjerOpenGl {
     vao_interleaved: glow::VertexArray,
     vao_indexed: glow::VertexArray,
     vao_instanced: glow::VertexArray,
-    /// Whether lab 5's square tiling is on (key T).
+    /// Whether lab 5's tiling is on (key T).
     pub tiled: bool,
 }
 
@@ -102,7 +147,7 @@ impl PrimjerOpenGl {
     /// The viewports of the five panels for a drawable of this size, in the current layout.
     pub fn viewports(&self, (w, h): (u32, u32)) -> Vec<Viewport> {
         if self.tiled {
-            square_tiling(PANELS, w, h)
+            tiling(PANELS, w, h)
         } else {
             grid_layout(w, h).to_vec()
         }
@@ -134,7 +179,7 @@ impl Exercise for PrimjerOpenGl {
     const SIZE: (u32, u32) = (900, 600);
     const CONTROLS: &'static [Control] = &[Control {
         keys: "T",
-        action: "switch between the template's 2 x 3 grid and lab 5's square tiling",
+        action: "switch between the template's 2 x 3 grid and lab 5's tiling (no empty place, one aspect ratio)",
     }];
 
     fn new(ctx: &mut Ctx) -> anyhow::Result<Self> {
@@ -232,7 +277,7 @@ impl Exercise for PrimjerOpenGl {
             ctx.say(format!(
                 "layout: {}",
                 if self.tiled {
-                    "square tiling (lab 5)"
+                    "tiling, every viewport of one aspect ratio (lab 5)"
                 } else {
                     "2 x 3 grid"
                 }
@@ -307,7 +352,10 @@ mod tests {
         else {
             return;
         };
-        assert_eq!(run.console(), ["layout: square tiling (lab 5)"]);
+        assert_eq!(
+            run.console(),
+            ["layout: tiling, every viewport of one aspect ratio (lab 5)"]
+        );
         run.script("key t");
         assert_eq!(run.console().last().unwrap(), "layout: 2 x 3 grid");
     }
@@ -345,47 +393,124 @@ mod tests {
         assert!(g.iter().all(|v| !(v.x == 600 && v.y == 0)));
     }
 
+    fn vp(x: i32, y: i32, width: i32, height: i32) -> Viewport {
+        Viewport {
+            x,
+            y,
+            width,
+            height,
+        }
+    }
+
+    /// The tilings worked out by hand: at the program's 900 x 600 the template's two rows, three
+    /// panels of 300 x 240 over two of 450 x 360 (all 5:4); a tall window the same in columns; a
+    /// very wide or tall one a single line of squares; a square window two rows (the tie with two
+    /// columns goes to rows).
     #[test]
-    fn tiling_is_square_and_largest_for_the_window() {
+    fn tiling_of_known_windows() {
+        assert_eq!(
+            tiling(5, 900, 600),
+            [
+                vp(0, 360, 300, 240),
+                vp(300, 360, 300, 240),
+                vp(600, 360, 300, 240),
+                vp(0, 0, 450, 360),
+                vp(450, 0, 450, 360),
+            ]
+        );
+        assert_eq!(
+            tiling(5, 600, 900),
+            [
+                vp(0, 600, 240, 300),
+                vp(0, 300, 240, 300),
+                vp(0, 0, 240, 300),
+                vp(240, 450, 360, 450),
+                vp(240, 0, 360, 450),
+            ]
+        );
+        assert_eq!(
+            tiling(5, 1500, 300),
+            (0..5).map(|i| vp(300 * i, 0, 300, 300)).collect::<Vec<_>>()
+        );
+        assert_eq!(
+            tiling(5, 300, 1500),
+            (0..5)
+                .map(|i| vp(0, 1200 - 300 * i, 300, 300))
+                .collect::<Vec<_>>()
+        );
+        assert_eq!(
+            tiling(5, 1000, 1000),
+            [
+                vp(0, 600, 333, 400),
+                vp(333, 600, 333, 400),
+                vp(666, 600, 334, 400),
+                vp(0, 0, 500, 600),
+                vp(500, 0, 500, 600),
+            ]
+        );
+    }
+
+    /// For any window: five viewports that cover every pixel exactly once (no empty place, no
+    /// overlap), one aspect ratio up to the rounding to whole pixels, and of the four layouts
+    /// (two rows, one row, two columns, one column) the one closest to square.
+    #[test]
+    fn tiling_fills_any_window_with_one_aspect_ratio() {
         for (w, h) in [
             (900, 600),
             (600, 900),
-            (1500, 300),
+            (640, 240),
+            (1200, 300),
             (300, 1500),
             (1000, 1000),
             (37, 999),
+            (999, 37),
+            (7, 3),
             (1, 1),
         ] {
-            let t = square_tiling(5, w, h);
-            assert_eq!(t.len(), 5);
-            let side = t[0].width;
-            assert!(
-                t.iter().all(|v| v.width == side && v.height == side),
-                "{w}x{h}: {t:?}"
-            );
-            // Inside the window and not overlapping.
-            for (i, a) in t.iter().enumerate() {
+            let t = tiling(5, w, h);
+            assert_eq!(t.len(), 5, "{w}x{h}");
+            let mut covered = vec![0u8; (w * h) as usize];
+            for v in &t {
                 assert!(
-                    a.x >= 0 && a.y >= 0 && a.x + a.width <= w as i32 && a.y + a.height <= h as i32
+                    v.x >= 0 && v.y >= 0 && v.x + v.width <= w as i32 && v.y + v.height <= h as i32,
+                    "{w}x{h}: {v:?} leaves the window"
                 );
-                for b in &t[i + 1..] {
-                    let apart = a.x + a.width <= b.x
-                        || b.x + b.width <= a.x
-                        || a.y + a.height <= b.y
-                        || b.y + b.height <= a.y;
-                    assert!(apart || side == 0, "{a:?} overlaps {b:?}");
+                for y in v.y..v.y + v.height {
+                    for x in v.x..v.x + v.width {
+                        covered[(y as u32 * w + x as u32) as usize] += 1;
+                    }
                 }
             }
-            // No other arrangement gives bigger squares.
-            let best = (1..=5u32)
-                .map(|c| (w / c).min(h / 5u32.div_ceil(c)))
-                .max()
-                .unwrap();
-            assert_eq!(side as u32, best, "{w}x{h}");
+            assert!(
+                covered.iter().all(|&c| c == 1),
+                "{w}x{h}: not every pixel in exactly one viewport: {t:?}"
+            );
+            // Each side is rounded by at most a pixel: the ratios agree within that.
+            let ratio = |v: &Viewport| f64::from(v.width) / f64::from(v.height);
+            if t.iter().all(|v| v.width >= 20 && v.height >= 20) {
+                let min_side = t.iter().map(|v| v.width.min(v.height)).min().unwrap_or(1);
+                for v in &t {
+                    let off = (ratio(v) / ratio(&t[0]) - 1.0).abs();
+                    assert!(off <= 2.5 / f64::from(min_side), "{w}x{h}: {t:?}");
+                }
+                // The ratio of the four layouts, from the share of each line.
+                let r = f64::from(w) / f64::from(h);
+                let candidates = [
+                    r * (1.0 / 3.0 + 0.5),
+                    r * 0.2,
+                    r / (1.0 / 3.0 + 0.5),
+                    r / 0.2,
+                ];
+                let best = candidates
+                    .iter()
+                    .map(|c: &f64| c.ln().abs())
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    (ratio(&t[0]).ln().abs() - best).abs() < 0.05,
+                    "{w}x{h}: {t:?} is not the layout closest to square"
+                );
+            }
         }
-        // A wide window puts all five in one row, a tall one in one column.
-        assert!(square_tiling(5, 1500, 300).iter().all(|v| v.y == 0));
-        assert!(square_tiling(5, 300, 1500).iter().all(|v| v.x == 0));
     }
 
     #[test]

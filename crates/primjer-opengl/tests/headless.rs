@@ -1,7 +1,7 @@
 //! primjer-opengl on an offscreen context: what each panel must show.
 
 use irg_core::testing::{self, assert_golden, near, rgb8, Tolerance};
-use primjer_opengl::{grid_layout, square_tiling, PrimjerOpenGl, CLEAR, PANEL1_COLOR};
+use primjer_opengl::{grid_layout, tiling, PrimjerOpenGl, CLEAR, PANEL1_COLOR};
 
 const SIZE: (u32, u32) = (900, 600);
 
@@ -103,22 +103,33 @@ fn uniform_loop_and_instancing_draw_the_same_picture() {
     assert_eq!(run.gl_errors(), 0);
 }
 
+/// Key T in the program's own 900 x 600 window: the template's 2 x 3 grid leaves its bottom-right
+/// cell empty (image x 600..900, y 300..600); the tiling fills it, with panel 4b's right half.
 #[test]
-fn key_t_tiles_with_square_viewports() {
-    let Some(mut run) = testing::run::<PrimjerOpenGl>(Some((1200, 300)), "key t") else {
+fn key_t_tiles_the_default_window_with_no_empty_place() {
+    let Some(mut run) = testing::run::<PrimjerOpenGl>(Some(SIZE), "") else {
         return;
     };
+    let clear = rgb8(CLEAR);
+    let old_empty_cell = |run: &testing::TestRun<PrimjerOpenGl>| {
+        (600..900)
+            .flat_map(|x| (300..600).map(move |y| (x, y)))
+            .filter(|&(x, y)| !near(run.pixel(x, y), clear, 1))
+            .count()
+    };
+    assert_eq!(old_empty_cell(&run), 0, "the grid's sixth cell is empty");
+    run.script("key t");
     assert!(run.exercise().tiled);
-    let tiles = square_tiling(5, 1200, 300);
-    assert!(tiles.iter().all(|t| t.width == t.height && t.width == 240));
-    // Panel 1 of the tiling: its centre has the uniform colour.
-    let (x, y) = tiles[0].centre_in_image(300);
-    assert!(near(run.pixel(x, y), rgb8(PANEL1_COLOR), 1));
-    // Resizing keeps the tiling square and follows the window.
-    run.script("resize 300 900");
-    let tiles = square_tiling(5, 300, 900);
-    let (x, y) = tiles[0].centre_in_image(900);
-    assert_eq!(run.image.dimensions(), (300, 900));
+    assert!(
+        old_empty_cell(&run) > 5000,
+        "the tiling leaves the grid's empty cell empty"
+    );
+    // Resizing follows the window: a tall one gets the columns.
+    run.script("resize 600 900");
+    assert_eq!(run.image.dimensions(), (600, 900));
+    let first = tiling(5, 600, 900)[0];
+    assert_eq!((first.width, first.height), (240, 300));
+    let (x, y) = first.centre_in_image(900);
     assert!(near(run.pixel(x, y), rgb8(PANEL1_COLOR), 1));
     run.script("key t");
     assert!(!run.exercise().tiled);
@@ -140,51 +151,65 @@ fn interpolate(tri: Triangle, p: [f32; 2]) -> [f32; 3] {
     [0, 1, 2].map(|k| wa * ca[k] + wb * cb[k] + wc * cc[k])
 }
 
-/// Key T at 1200 x 300, the tiles worked out here: five squares of 240 in one row, centred, so
-/// 30 pixel rows above and below stay background, and tile i covers x 240 i .. 240 (i + 1),
-/// y 30 .. 270 (origin top-left). Each tile shows its panel, checked at pixels against the vertex
-/// colours interpolated there: 1 the uniform colour, 2 red, green and blue near its corners, 3 its
-/// four triangles at their centroids, 4a the same in each of sixteen quarter-size copies of panel
-/// 3; 4b shows what 4a shows.
+/// Key T at 900 x 600, the tiles worked out here: the template's three panels in a top row of
+/// 300 x 240 viewports (image y 0..240), 4a and 4b below in 450 x 360 ones (y 240..600), every one
+/// 5:4, together the whole window. Each tile shows its panel stretched to its viewport, checked at
+/// pixels against the vertex colours interpolated there: 1 the uniform colour, 2 red, green and
+/// blue near its corners, 3 its four triangles at their centroids, 4a the same in each of sixteen
+/// quarter-size copies of panel 3; 4b shows what 4a shows.
 #[test]
-fn key_t_tiles_show_the_panels_centred() {
-    let (w, h) = (1200u32, 300u32);
+fn key_t_tiles_show_the_panels() {
+    let (w, h) = SIZE;
     let Some(run) = testing::run::<PrimjerOpenGl>(Some((w, h)), "key t") else {
         return;
     };
-    let (side, top) = (240u32, 30u32);
-    let clear = rgb8(CLEAR);
-    for y in (0..top).chain(top + side..h) {
-        for x in 0..w {
-            assert!(
-                near(run.pixel(x, y), clear, 1),
-                "margin ({x}, {y}): {:?}",
-                run.pixel(x, y)
-            );
-        }
+    // (left, top, width, height) of each tile in the image (origin top-left).
+    let tiles: [(u32, u32, u32, u32); 5] = [
+        (0, 0, 300, 240),
+        (300, 0, 300, 240),
+        (600, 0, 300, 240),
+        (0, 240, 450, 360),
+        (450, 240, 450, 360),
+    ];
+    let area: u32 = tiles.iter().map(|t| t.2 * t.3).sum();
+    assert_eq!(area, w * h, "the tiles cover the window");
+    for (t, v) in tiles.iter().zip(tiling(5, w, h)) {
+        assert_eq!(
+            *t,
+            (
+                v.x as u32,
+                h - (v.y + v.height) as u32,
+                v.width as u32,
+                v.height as u32
+            )
+        );
     }
+    let clear = rgb8(CLEAR);
     // The pixel of tile `i` nearest to a point of its panel given in NDC, and the NDC of that
     // pixel's centre.
-    let at = |i: u32, nx: f32, ny: f32| {
-        let x = ((side * i) as f32 + (nx + 1.0) / 2.0 * side as f32 - 0.5).round();
-        let y = (top as f32 + (1.0 - ny) / 2.0 * side as f32 - 0.5).round();
+    let at = |i: usize, nx: f32, ny: f32| {
+        let (left, top, tw, th) = tiles[i];
+        let (left, top, tw, th) = (left as f32, top as f32, tw as f32, th as f32);
+        let x = (left + (nx + 1.0) / 2.0 * tw - 0.5).round();
+        let y = (top + (1.0 - ny) / 2.0 * th - 0.5).round();
         let centre = [
-            (x + 0.5 - (side * i) as f32) / side as f32 * 2.0 - 1.0,
-            1.0 - (y + 0.5 - top as f32) / side as f32 * 2.0,
+            (x + 0.5 - left) / tw * 2.0 - 1.0,
+            1.0 - (y + 0.5 - top) / th * 2.0,
         ];
         (run.pixel(x as u32, y as u32), centre)
     };
     // Tile `i` near `p` (in the panel's NDC, scaled by `scale` about `offset`) shows triangle
     // `tri` there, its vertex colours interpolated to the pixel's centre.
-    let expect = |i: u32, tri: Triangle, p: [f32; 2], offset: [f32; 2], scale: f32, what: &str| {
-        let (got, centre) = at(i, offset[0] + scale * p[0], offset[1] + scale * p[1]);
-        let local = [0, 1].map(|k| (centre[k] - offset[k]) / scale);
-        let want = interpolate(tri, local);
-        assert!(
-            near(got, rgb8(want), 2),
-            "tile {i} {what} at {local:?}: {got:?}, expected {want:?}"
-        );
-    };
+    let expect =
+        |i: usize, tri: Triangle, p: [f32; 2], offset: [f32; 2], scale: f32, what: &str| {
+            let (got, centre) = at(i, offset[0] + scale * p[0], offset[1] + scale * p[1]);
+            let local = [0, 1].map(|k| (centre[k] - offset[k]) / scale);
+            let want = interpolate(tri, local);
+            assert!(
+                near(got, rgb8(want), 2),
+                "tile {i} {what} at {local:?}: {got:?}, expected {want:?}"
+            );
+        };
     let centroid = |tri: Triangle| [0, 1].map(|k| (tri[0].0[k] + tri[1].0[k] + tri[2].0[k]) / 3.0);
     let (red, green, blue) = ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]);
     let (cyan, magenta, yellow) = ([0.0, 1.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, 0.0]);
@@ -226,9 +251,10 @@ fn key_t_tiles_show_the_panels_centred() {
         }
     }
     // Panel 4b: what 4a shows, pixel for pixel (up to a rounding step of the colours).
-    for y in top..top + side {
-        for x in 0..side {
-            let (a, b) = (run.pixel(3 * side + x, y), run.pixel(4 * side + x, y));
+    let (_, top, tw, th) = tiles[3];
+    for y in top..top + th {
+        for x in 0..tw {
+            let (a, b) = (run.pixel(x, y), run.pixel(tiles[4].0 + x, y));
             assert_eq!(a == clear, b == clear, "coverage differs at ({x}, {y})");
             assert!(near(a, b, 2), "({x}, {y}): {a:?} vs {b:?}");
         }
@@ -238,23 +264,11 @@ fn key_t_tiles_show_the_panels_centred() {
 
 #[test]
 fn golden_image() {
-    let Some(run) = testing::run::<PrimjerOpenGl>(Some(SIZE), "") else {
+    let Some(mut run) = testing::run::<PrimjerOpenGl>(Some(SIZE), "") else {
         return;
     };
     assert_golden("primjer-opengl", &run.image, Tolerance::default());
-    drop(run);
-    // At 900x600 the square tiling of five panels is the 2 x 3 grid itself, so key T is pictured
-    // at 1200x300, where the tiling is one row of five and the grid is not.
-    let wide = (1200, 300);
-    let Some(mut run) = testing::run::<PrimjerOpenGl>(Some(wide), "") else {
-        return;
-    };
-    let grid = run.image.clone();
     run.script("key t");
-    assert!(
-        testing::compare(&grid, &run.image, Tolerance::default()).is_err(),
-        "the tiling must differ from the grid at {wide:?}"
-    );
     assert_golden("primjer-opengl-tiled", &run.image, Tolerance::default());
 }
 
