@@ -6,7 +6,7 @@ use std::collections::BTreeSet;
 use irg_core::gl::fragment_centre_in_window;
 use irg_core::glam::IVec2;
 use irg_core::raster::{Color, DEFAULT_FRAGMENT_PX};
-use irg_core::testing::{self, assert_golden, TestRun, Tolerance};
+use irg_core::testing::{self, assert_golden, is_named, Named, TestRun, Tolerance};
 use vjezba1::{
     ClipRect, LineAlgorithm, LinePlan, Vjezba1, BORDER_COLOR, LINE_COLOR, PENDING_COLOR,
 };
@@ -37,6 +37,14 @@ fn fragment(run: &TestRun<Vjezba1>, (x, y): (i32, i32)) -> Color {
     let (px, py) =
         fragment_centre_in_window(IVec2::new(x, y), run.image.height(), DEFAULT_FRAGMENT_PX);
     Color::from(run.pixel(px, py))
+}
+
+/// Whether fragment `(x, y)` shows the colour the manual names (judged by hue, independently of
+/// the crate's constants).
+fn looks(run: &TestRun<Vjezba1>, (x, y): (i32, i32), name: Named) -> bool {
+    let (px, py) =
+        fragment_centre_in_window(IVec2::new(x, y), run.image.height(), DEFAULT_FRAGMENT_PX);
+    is_named(run.pixel(px, py), name)
 }
 
 /// Every fragment of the raster whose on-screen colour is `c`.
@@ -106,6 +114,15 @@ fn clicks_light_exactly_the_bresenham_fragments_in_blue() {
     assert_eq!(ex.segments[0], (IVec2::new(10, 10), IVec2::new(80, 56)));
     assert_eq!(ex.pending, None);
     assert_eq!(fragments_of(&run, LINE_COLOR, RASTER), expected_lines(None));
+    // "Svi segmenti iscrtavaju se modrom bojom": blue as the manual says, not only as the constant.
+    let not_blue: Vec<_> = expected_lines(None)
+        .into_iter()
+        .filter(|&p| !looks(&run, p, Named::Blue))
+        .collect();
+    assert!(
+        not_blue.is_empty(),
+        "segment fragments not blue: {not_blue:?}"
+    );
     assert_eq!(run.gl_errors(), 0);
 }
 
@@ -142,6 +159,11 @@ fn clipping_draws_the_green_border_and_nothing_blue_outside() {
     // The border is drawn first; segments crossing it overdraw a few of its fragments.
     assert_eq!(fragments_of(&run, BORDER_COLOR, RASTER), &border - &lines);
     assert_eq!(fragments_of(&run, LINE_COLOR, RASTER), lines);
+    // The manual's colours: the border green ("zelenom bojom"), the segments blue.
+    assert!((&border - &lines)
+        .into_iter()
+        .all(|p| looks(&run, p, Named::Green)));
+    assert!(lines.iter().all(|&p| looks(&run, p, Named::Blue)));
     assert!(lines.len() > 50 && lines.len() < expected_lines(None).len());
 
     // Cohen-Sutherland instead of discarding: still nothing outside the border.

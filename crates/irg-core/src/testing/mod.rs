@@ -651,6 +651,46 @@ pub fn rgb8(c: [f32; 3]) -> [u8; 4] {
     [q(c[0]), q(c[1]), q(c[2]), 255]
 }
 
+/// A colour as the manual names it ("modra" and "plava" blue, "zelena" green, "crvena" red,
+/// "purpurna" purple), for tests that check the colour the lab text asks for rather than the
+/// crate's own constant for it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Named {
+    /// Hue 340..20 degrees.
+    Red,
+    /// Hue 90..150 degrees.
+    Green,
+    /// Hue 205..255 degrees: blue, not cyan (about 180) nor purple (about 280).
+    Blue,
+    /// Hue 265..320 degrees.
+    Purple,
+}
+
+/// Whether a pixel is the colour `name` by its hue, clearly saturated (at least 0.6) and not dark
+/// (its largest channel at least 96 of 255), so grey, black and white are none of them.
+pub fn is_named(p: [u8; 4], name: Named) -> bool {
+    let [r, g, b] = [p[0], p[1], p[2]].map(f32::from);
+    let (max, min) = (r.max(g).max(b), r.min(g).min(b));
+    if max < 96.0 || (max - min) / max < 0.6 {
+        return false;
+    }
+    let d = max - min;
+    let hue = if max == r {
+        60.0 * ((g - b) / d)
+    } else if max == g {
+        60.0 * ((b - r) / d + 2.0)
+    } else {
+        60.0 * ((r - g) / d + 4.0)
+    }
+    .rem_euclid(360.0);
+    match name {
+        Named::Red => !(20.0..340.0).contains(&hue),
+        Named::Green => (90.0..150.0).contains(&hue),
+        Named::Blue => (205.0..255.0).contains(&hue),
+        Named::Purple => (265.0..320.0).contains(&hue),
+    }
+}
+
 /// The baseline of frame-time measurements: a frame that only clears (and is read back).
 pub struct EmptyFrame;
 
@@ -723,6 +763,29 @@ pub fn report_frame_time<E: Exercise>(size: (u32, u32), script: &str, frames: u3
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn named_colours_by_hue() {
+        use Named::*;
+        let cases: [([u8; 4], Option<Named>); 10] = [
+            ([0, 0, 255, 255], Some(Blue)),
+            ([20, 40, 180, 255], Some(Blue)),
+            ([0, 255, 0, 255], Some(Green)),
+            ([255, 0, 0, 255], Some(Red)),
+            ([153, 0, 191, 255], Some(Purple)),
+            // Cyan (lab 7's old interpolating curve) is not blue, nor grey, black or white any.
+            ([0, 179, 204, 255], None),
+            ([0, 255, 255, 255], None),
+            ([128, 128, 128, 255], None),
+            ([0, 0, 0, 255], None),
+            ([255, 255, 255, 255], None),
+        ];
+        for (p, want) in cases {
+            for name in [Red, Green, Blue, Purple] {
+                assert_eq!(is_named(p, name), want == Some(name), "{p:?} {name:?}");
+            }
+        }
+    }
 
     #[cfg(unix)]
     #[test]
