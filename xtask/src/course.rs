@@ -263,7 +263,7 @@ pub const LABS: &[Lab] = &[
                 "vertices from clicks, edges with lab 1's Bresenham, a warning for a concave vertex",
                 &[
                     "edges_are_drawn_with_bresenham_while_defining",
-                    "a_concave_vertex_is_refused_with_a_warning_unless_allowed",
+                    "a_concave_vertex_gets_a_warning_and_is_refused_unless_allowed",
                     "polygon::tests::adding_vertices_one_by_one",
                 ],
             ),
@@ -271,6 +271,7 @@ pub const LABS: &[Lab] = &[
                 "the convex fill after the right button",
                 &[
                     "polygon::tests::fill_of_a_triangle_both_orders",
+                    "polygon::tests::fill_rows_of_the_worked_case",
                     "right_click_fills_then_tests_points_red_and_green",
                 ],
             ),

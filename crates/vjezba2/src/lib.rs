@@ -17,8 +17,8 @@ pub mod polygon;
 pub use polygon::{
     classify_point, cross, distance_to_nearest_edge, distance_to_nearest_vertex,
     distance_to_segment, draw_polygon_outline, edge_equations, fill_convex, fill_polygon,
-    fill_polygon_with, interior_angle_deg, is_convex, orientation, signed_area2, validate,
-    would_stay_convex, EdgeEquation, Orientation, PointClass, PolygonError,
+    fill_polygon_with, fill_rows, interior_angle_deg, is_convex, orientation, signed_area2,
+    validate, would_stay_convex, EdgeEquation, FillRow, Orientation, PointClass, PolygonError,
 };
 
 use irg_core::app::{on_off, toggle, Control, Ctx, Exercise, Input, Key, MouseButton};
@@ -105,7 +105,7 @@ impl Vjezba2 {
             return;
         }
         // BEGIN SOLUTION
-        // task: add the clicked vertex; warn on the console and refuse it when it makes the polygon concave (lab 2, 2.2)
+        // task: add the clicked vertex; warn on the console when it makes the polygon concave, and refuse it unless K allows concave polygons (lab 2, 2.2)
         // starter: missing!();
         // starter: let _ = p;
         if self.vertices.contains(&p) {
@@ -122,12 +122,20 @@ impl Vjezba2 {
             ));
             return;
         }
-        if !self.allow_concave && !would_stay_convex(&self.vertices, p) {
+        if !would_stay_convex(&self.vertices, p) {
+            // The manual asks for the warning whenever a vertex makes the polygon concave; K only
+            // decides whether the vertex is kept.
+            if !self.allow_concave {
+                ctx.say(format!(
+                    "warning: vertex ({}, {}) would make the polygon concave; not added (K allows concave polygons)",
+                    p.x, p.y
+                ));
+                return;
+            }
             ctx.say(format!(
-                "warning: vertex ({}, {}) would make the polygon concave; not added (K allows concave polygons)",
+                "warning: vertex ({}, {}) makes the polygon concave; added, because K allows concave polygons",
                 p.x, p.y
             ));
-            return;
         }
         self.vertices.push(p);
         let n = self.vertices.len();
@@ -311,7 +319,7 @@ impl Exercise for Vjezba2 {
     /// The template's 97 x 97 raster of 10-pixel fragments.
     const SIZE: (u32, u32) = (970, 970);
     const CONTROLS: &'static [Control] = &[
-        Control { keys: "left click", action: "add a vertex (refused with a warning if it makes the polygon concave)" },
+        Control { keys: "left click", action: "add a vertex (a concave one: a warning, and refused unless K allows it)" },
         Control { keys: "right click", action: "first: fill the polygon; then: test the point (red outside, green inside/on an edge)" },
         Control { keys: "K", action: "allow concave polygons (extra questions 2.2.1)" },
         Control { keys: "U", action: "extra: print the interior angle of the last three vertices" },

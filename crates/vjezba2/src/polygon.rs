@@ -275,63 +275,116 @@ pub fn classify_point(poly: &[IVec2], p: IVec2) -> Result<PointClass, PolygonErr
     // END SOLUTION
 }
 
-/// The convex scanline fill of book 4.2.4. For each row `y` from the lowest to the highest
-/// vertex, every left edge's intersection raises `L` and every right edge's lowers `D`, and
-/// fragments `L..=D` are handed to `span(y, L, D)` (only when `L <= D`). Which edges are left
-/// depends on the vertex order: with y up, a counter-clockwise polygon has its interior left of
-/// each edge, so its downward edges are the left ones; clockwise it is the upward ones.
+/// One row of the convex fill as book 4.2.4 computes it (lab 2, questions on figure 2.1): where L
+/// and D start, how many intersections with the row's line were computed, how often L and D moved,
+/// and where they ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct FillRow {
+    /// The row, `y = y_p`.
+    pub y: i32,
+    /// L and D before any edge: the polygon's xmin and xmax (cut to the clip rectangle).
+    pub start: (i32, i32),
+    /// Intersections computed with the row's line: one per non-horizontal edge.
+    pub intersections: usize,
+    /// How many of them raised L (a left edge's intersection right of the L so far).
+    pub l_raised: usize,
+    /// How many of them lowered D (a right edge's intersection left of the D so far).
+    pub d_lowered: usize,
+    /// L and D after every edge: fragments `l..=d` are filled when `l <= d`.
+    pub span: (i32, i32),
+}
+
+/// The convex scanline fill of book 4.2.4, row by row, with what each row computed. For each row
+/// `y` from the lowest to the highest vertex, L starts at the polygon's xmin and D at its xmax;
+/// the row's line is intersected with every non-horizontal edge, and a left edge's intersection
+/// raises L where it lies right of it, a right edge's lowers D where it lies left of it. Which
+/// edges are left depends on the vertex order: with y up, a counter-clockwise polygon has its
+/// interior left of each edge, so its downward edges are the left ones; clockwise it is the upward
+/// ones. Rows and columns outside `clip` are skipped (L and D start inside it).
 ///
 /// Intersections are rounded inwards exactly (rational arithmetic), so the filled fragments are
-/// exactly those [`classify_point`] calls `Inside` or `OnEdge` for a convex polygon. Rows and
-/// columns outside `clip` are skipped. A concave polygon (extra question 1) is filled wherever,
-/// within its rows, every left edge's line is to the left and every right edge's line to the
-/// right: the intersection of the inner half-planes of its non-horizontal edges, within the rows
-/// of its vertices. That is not the polygon itself: it misses the parts beyond a notch, and may be
-/// empty.
-pub fn fill_convex(
+/// exactly those [`classify_point`] calls `Inside` or `OnEdge` for a convex polygon. A concave
+/// polygon (extra question 1) is filled wherever, within its rows, every left edge's line is to
+/// the left and every right edge's line to the right: the intersection of the inner half-planes of
+/// its non-horizontal edges, within the rows of its vertices (and their columns, which that
+/// intersection never leaves). That is not the polygon itself: it misses the parts beyond a
+/// notch, and may be empty.
+pub fn fill_rows(
     poly: &[IVec2],
     clip: Option<ClipRect>,
-    mut span: impl FnMut(i32, i32, i32),
+    mut row: impl FnMut(FillRow),
 ) -> Result<(), PolygonError> {
     // BEGIN SOLUTION
-    // task: the convex scanline fill, L from the left edges and D from the right ones, for either vertex order (lab 2, 4.2.4)
+    // task: the convex scanline fill: per row L and D from xmin and xmax, every non-horizontal edge intersected, L raised by the left edges and D lowered by the right ones, for either vertex order (lab 2, 4.2.4)
     // starter: missing!();
-    // starter: let _ = (poly, clip, &mut span);
+    // starter: let _ = (poly, clip, &mut row);
     // starter: Ok(())
     let left_edges_go_down = validate(poly)? == Orientation::CounterClockwise;
-    let (mut y_from, mut y_to) = poly.iter().fold((i32::MAX, i32::MIN), |(lo, hi), v| {
-        (lo.min(v.y), hi.max(v.y))
-    });
-    let (mut x_from, mut x_to) = (i32::MIN, i32::MAX);
+    let (mut x_from, mut x_to, mut y_from, mut y_to) = poly.iter().fold(
+        (i32::MAX, i32::MIN, i32::MAX, i32::MIN),
+        |(x0, x1, y0, y1), v| (x0.min(v.x), x1.max(v.x), y0.min(v.y), y1.max(v.y)),
+    );
     if let Some(r) = clip {
+        (x_from, x_to) = (x_from.max(r.xmin), x_to.min(r.xmax));
         (y_from, y_to) = (y_from.max(r.ymin), y_to.min(r.ymax));
-        (x_from, x_to) = (r.xmin, r.xmax);
     }
     for y in y_from..=y_to {
         let (mut l, mut d) = (i64::from(x_from), i64::from(x_to));
+        let mut out = FillRow {
+            y,
+            start: (x_from, x_to),
+            intersections: 0,
+            l_raised: 0,
+            d_lowered: 0,
+            span: (x_from, x_to),
+        };
         for (p, q) in edges(poly) {
             let dy = i64::from(q.y) - i64::from(p.y);
             if dy == 0 {
                 // Horizontal edges lie at the lowest or highest row; the row range covers them.
                 continue;
             }
+            out.intersections += 1;
             // The edge's line meets row y at x = num / dy.
             let dx = i64::from(q.x) - i64::from(p.x);
             let num = i64::from(p.x) * dy + (i64::from(y) - i64::from(p.y)) * dx;
             let (num, den) = if dy < 0 { (-num, -dy) } else { (num, dy) };
             if (dy < 0) == left_edges_go_down {
-                l = l.max(-(-num).div_euclid(den)); // ceiling: the first column right of the line
+                // Ceiling: the first column right of the line.
+                let x = -(-num).div_euclid(den);
+                if x > l {
+                    (l, out.l_raised) = (x, out.l_raised + 1);
+                }
             } else {
-                d = d.min(num.div_euclid(den)); // floor: the last column left of the line
+                // Floor: the last column left of the line.
+                let x = num.div_euclid(den);
+                if x < d {
+                    (d, out.d_lowered) = (x, out.d_lowered + 1);
+                }
             }
         }
-        if l <= d {
-            // Both lie within [x_from, x_to], which are i32.
-            span(y, l as i32, d as i32);
-        }
+        // A filled row has x_from <= L <= D <= x_to, all i32; an empty one (L > D) stays empty
+        // when saturated to i32 (coordinates are within 2^24).
+        let saturate = |x: i64| x.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32;
+        out.span = (saturate(l), saturate(d));
+        row(out);
     }
     Ok(())
     // END SOLUTION
+}
+
+/// The convex fill of [`fill_rows`]: fragments `L..=D` of each row are handed to `span(y, L, D)`
+/// (only when `L <= D`).
+pub fn fill_convex(
+    poly: &[IVec2],
+    clip: Option<ClipRect>,
+    mut span: impl FnMut(i32, i32, i32),
+) -> Result<(), PolygonError> {
+    fill_rows(poly, clip, |r| {
+        if r.span.0 <= r.span.1 {
+            span(r.y, r.span.0, r.span.1);
+        }
+    })
 }
 
 /// The interior angle, in degrees, at the middle one of the last three vertices (lab 2 extra
@@ -618,6 +671,58 @@ mod tests {
             .filter(|&(x, y)| clip.contains(x, y))
             .collect();
         assert_eq!(fill_set(&tri, Some(clip)), clipped);
+    }
+
+    /// The worked case of the README's answers on figure 2.1: the quadrilateral (20, 16), (80, 16),
+    /// (70, 76), (10, 66), counter-clockwise and reversed. L starts at xmin = 10, D at xmax = 80;
+    /// every row computes three intersections (the bottom edge is horizontal); at y = 40 the lines
+    /// meet the row at x = 76 (right edge), -146 (the top edge's line, far outside) and 15.2, so
+    /// L is raised once, to 16, and D lowered once, to 76; at y = 70 the top edge raises L to 34
+    /// and D is lowered to 71.
+    #[test]
+    fn fill_rows_of_the_worked_case() {
+        let quad = pts(&[(20, 16), (80, 16), (70, 76), (10, 66)]);
+        for poly in [quad.clone(), reversed(&quad)] {
+            let mut rows = Vec::new();
+            fill_rows(&poly, None, |r| rows.push(r)).unwrap();
+            assert_eq!(rows.len(), 61, "rows 16..=76");
+            assert!(rows
+                .iter()
+                .all(|r| r.start == (10, 80) && r.intersections == 3));
+            let row = |y: i32| rows.iter().find(|r| r.y == y).copied();
+            assert_eq!(
+                row(40),
+                Some(FillRow {
+                    y: 40,
+                    start: (10, 80),
+                    intersections: 3,
+                    l_raised: 1,
+                    d_lowered: 1,
+                    span: (16, 76),
+                })
+            );
+            assert_eq!(
+                row(70),
+                Some(FillRow {
+                    y: 70,
+                    start: (10, 80),
+                    intersections: 3,
+                    l_raised: 1,
+                    d_lowered: 1,
+                    span: (34, 71),
+                })
+            );
+            // With the program's clip, the raster, L and D still start at xmin and xmax; cut to a
+            // narrower clip rectangle, inside it.
+            for (clip, start) in [
+                (ClipRect::new(0, 0, 96, 96), (10, 80)),
+                (ClipRect::new(30, 0, 60, 96), (30, 60)),
+            ] {
+                let mut clipped = Vec::new();
+                fill_rows(&poly, Some(clip), |r| clipped.push(r)).unwrap();
+                assert!(clipped.iter().all(|r| r.start == start), "{clip:?}");
+            }
+        }
     }
 
     #[test]

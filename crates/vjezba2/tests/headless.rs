@@ -6,7 +6,7 @@ use std::collections::BTreeSet;
 use irg_core::gl::fragment_centre_in_window;
 use irg_core::glam::IVec2;
 use irg_core::raster::{Color, DEFAULT_FRAGMENT_PX};
-use irg_core::testing::{self, assert_golden, TestRun, Tolerance};
+use irg_core::testing::{self, assert_golden, is_named, Named, TestRun, Tolerance};
 use vjezba1::bresenham_int;
 use vjezba2::{
     classify_point, Orientation, Phase, PointClass, Vjezba2, EDGE_COLOR, FILL_COLOR, INSIDE_COLOR,
@@ -49,11 +49,63 @@ fn polygon(points: &[(i32, i32)]) -> Vec<IVec2> {
     points.iter().map(|&p| IVec2::from(p)).collect()
 }
 
-/// What book 4.2.3 calls inside or on an edge: what the fill must cover.
+/// The fragments inside the polygon or on its boundary, worked out here by a method of this test's
+/// own, not the program's edge equations (book 4.2.3): a ray to the right counts the edges it
+/// crosses (odd: inside), and a fragment on an edge's segment counts as on the boundary. Exact
+/// in integers. For a convex polygon this is what the fill must cover.
 fn inside_or_on(points: &[(i32, i32)]) -> Fragments {
-    let poly = polygon(points);
+    all_fragments().filter(|&p| in_polygon(points, p)).collect()
+}
+
+fn in_polygon(points: &[(i32, i32)], (x, y): (i32, i32)) -> bool {
+    let (x, y) = (i64::from(x), i64::from(y));
+    let mut inside = false;
+    for (i, &(ax, ay)) in points.iter().enumerate() {
+        let (bx, by) = points[(i + 1) % points.len()];
+        let (ax, ay, bx, by) = (i64::from(ax), i64::from(ay), i64::from(bx), i64::from(by));
+        let on_line = (bx - ax) * (y - ay) == (by - ay) * (x - ax);
+        if on_line
+            && (ax.min(bx)..=ax.max(bx)).contains(&x)
+            && (ay.min(by)..=ay.max(by)).contains(&y)
+        {
+            return true;
+        }
+        // The edge crosses the ray's row (each end counted on one side only) right of the point:
+        // x < ax + (y - ay) (bx - ax) / (by - ay), with the division multiplied out.
+        if (ay > y) != (by > y) {
+            let (lhs, rhs) = ((x - ax) * (by - ay), (y - ay) * (bx - ax));
+            if (by > ay && lhs < rhs) || (by < ay && lhs > rhs) {
+                inside = !inside;
+            }
+        }
+    }
+    inside
+}
+
+/// The fragments on the inner side of every edge's line (or on it): the polygon's kernel, which is
+/// what the convex fill and the point test give for a concave polygon without horizontal edges
+/// (extra questions 1 and 2). The inner side comes from the sign of the area, summed here.
+fn kernel(points: &[(i32, i32)]) -> Fragments {
+    let edges: Vec<((i64, i64), (i64, i64))> = (0..points.len())
+        .map(|i| {
+            let (a, b) = (points[i], points[(i + 1) % points.len()]);
+            (
+                (i64::from(a.0), i64::from(a.1)),
+                (i64::from(b.0), i64::from(b.1)),
+            )
+        })
+        .collect();
+    let area2: i64 = edges
+        .iter()
+        .map(|((ax, ay), (bx, by))| ax * by - bx * ay)
+        .sum();
     all_fragments()
-        .filter(|&(x, y)| classify_point(&poly, IVec2::new(x, y)) != Ok(PointClass::Outside))
+        .filter(|&(x, y)| {
+            let (x, y) = (i64::from(x), i64::from(y));
+            edges.iter().all(|((ax, ay), (bx, by))| {
+                ((bx - ax) * (y - ay) - (by - ay) * (x - ax)) * area2.signum() >= 0
+            })
+        })
         .collect()
 }
 
@@ -103,6 +155,13 @@ fn right_click_fills_then_tests_points_red_and_green() {
     assert_eq!(fragment(&run, (20, 16)), INSIDE_COLOR);
     assert_eq!(fragment(&run, (90, 86)), OUTSIDE_COLOR);
     assert_eq!(fragment(&run, (5, 40)), OUTSIDE_COLOR);
+    // The manual's colours, judged by hue: green inside or on the edge, red outside.
+    let looks = |p: (i32, i32), name: Named| {
+        let (px, py) = fragment_centre_in_window(IVec2::from(p), SIZE.1, DEFAULT_FRAGMENT_PX);
+        is_named(run.pixel(px, py), name)
+    };
+    assert!(looks((50, 46), Named::Green) && looks((20, 16), Named::Green));
+    assert!(looks((90, 86), Named::Red) && looks((5, 40), Named::Red));
     assert_eq!(fragments_of(&run, FILL_COLOR).len(), expected.len() - 2);
     assert_eq!(run.gl_errors(), 0);
 }
@@ -124,7 +183,7 @@ fn clockwise_vertices_fill_the_same_fragments() {
 }
 
 #[test]
-fn a_concave_vertex_is_refused_with_a_warning_unless_allowed() {
+fn a_concave_vertex_gets_a_warning_and_is_refused_unless_allowed() {
     let dent = (45, 40);
     let script = clicks("click", &QUAD[..3]) + &clicks("click", &[dent]);
     let Some(mut run) = testing::run::<Vjezba2>(Some(SIZE), &script) else {
@@ -137,12 +196,18 @@ fn a_concave_vertex_is_refused_with_a_warning_unless_allowed() {
         "{message}"
     );
 
-    // K allows it: the vertex is added and the fill says what it got.
-    run.script(
-        &(String::from("key k; ") + &clicks("click", &[dent]) + &clicks("rclick", &[(0, 0)])),
-    );
+    // K allows it: the vertex is added, still with the warning the manual asks for, and the fill
+    // says what it got.
+    run.script(&(String::from("key k; ") + &clicks("click", &[dent])));
     assert!(run.exercise().allow_concave);
     assert_eq!(run.exercise().vertices.len(), 4);
+    let said = run.console().join("\n");
+    let after_k = &said[said.rfind("concave polygons allowed: on").unwrap_or(0)..];
+    assert!(
+        after_k.contains("warning: vertex (45, 40) makes the polygon concave"),
+        "no warning for the concave vertex with K: {after_k}"
+    );
+    run.script(&clicks("rclick", &[(0, 0)]));
     assert_eq!(run.exercise().phase, Phase::Filled);
     assert!(run.console().last().is_some_and(|m| m.ends_with("concave")));
     // The convex fill on a concave polygon covers what the point test calls inside: the kernel,
@@ -150,7 +215,8 @@ fn a_concave_vertex_is_refused_with_a_warning_unless_allowed() {
     let concave = [QUAD[0], QUAD[1], QUAD[2], dent];
     let filled = fragments_of(&run, FILL_COLOR);
     assert!(filled.len() > 100);
-    assert_eq!(filled, inside_or_on(&concave));
+    assert_eq!(filled, kernel(&concave));
+    assert!(filled.len() < inside_or_on(&concave).len());
     assert!(filled.len() < inside_or_on(&QUAD[..3]).len());
     assert_eq!(run.gl_errors(), 0);
 }
