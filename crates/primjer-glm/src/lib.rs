@@ -329,6 +329,9 @@ mod tests {
             "-(v1 x v2)                         (3, -6, 3)",
             "  inverse(m1)\n    [    -24      18       5]\n    [     20     -15      -4]\n    [     -5       4       1]\n",
             "  m1 * transpose(m2)\n    [      5       7      14]\n",
+            // The manual asks how the data lie in memory: m1's rows are (1 2 3), (0 1 4), (5 6 0),
+            // and glam, like GLM, stores it column after column.
+            "  m1 in memory (glam, like GLM, stores columns): [1.0, 0.0, 5.0, 2.0, 1.0, 6.0, 3.0, 4.0, 0.0]\n",
             "solution x = A^-1 * b: x = 1, y = 2, z = 3",
             "t1 = 9, t2 = -2, t3 = -1",
             "t1 + t2 + t3 = 6, not 1",
