@@ -373,6 +373,7 @@ pub const LABS: &[Lab] = &[
                 "the current colour in a corner square, changed with r/g/b and +/-",
                 &[
                     "corner_square_shows_the_current_colour_at_once",
+                    "the_square_is_drawn_with_draw_arrays_triangles_and_a_uniform_colour",
                     "picker::tests::plus_and_minus_change_the_selected_component_within_0_1",
                 ],
             ),

@@ -75,6 +75,7 @@ pub struct Gpu {
     uploads: u32,
     pointer_uploads: u32,
     last_draw: Option<DrawCall>,
+    last_square_draw: Option<DrawCall>,
 }
 
 impl Gpu {
@@ -154,6 +155,7 @@ impl Gpu {
                 uploads: 0,
                 pointer_uploads: 0,
                 last_draw: None,
+                last_square_draw: None,
             })
         }
         .context("creating the buffers of vjezba3")
@@ -377,18 +379,51 @@ impl Gpu {
         // END SOLUTION
     }
 
-    /// Draws the unit square (`glDrawArrays` + `GL_TRIANGLES`) with the bound program.
-    pub fn draw_square(&self) {
+    /// The draw call of the colour square: its six vertices (two triangles) in `square_vao`.
+    fn square_call() -> Option<DrawCall> {
         // BEGIN SOLUTION
-        // task: draw the colour square: glDrawArrays with GL_TRIANGLES, six vertices (lab 3, 3.2)
+        // task: the draw call of the colour square: glDrawArrays with GL_TRIANGLES, its six vertices (lab 3, 3.2)
         // starter: missing!();
-        // SAFETY: six vertices were written in `new`.
+        // starter: None
+        Some(DrawCall {
+            elements: false,
+            primitive: glow::TRIANGLES,
+            count: 6,
+            offset: 0,
+        })
+        // END SOLUTION
+    }
+
+    /// Draws the unit square with the bound program (its colour a uniform of that program), as
+    /// [`Gpu::square_call`] says, and records the call ([`Gpu::last_square_draw`]).
+    pub fn draw_square(&mut self) {
+        self.last_square_draw = Self::square_call();
+        let Some(call) = self.last_square_draw else {
+            return;
+        };
+        // SAFETY: the square's VAO holds six vertices, written in `new`, and no element buffer,
+        // so only `glDrawArrays` over those six can draw (anything else is a GL error, not UB).
         unsafe {
             self.gl.bind_vertex_array(Some(self.square_vao));
-            self.gl.draw_arrays(glow::TRIANGLES, 0, 6);
+            if call.elements {
+                self.gl
+                    .draw_elements(call.primitive, call.count, glow::UNSIGNED_INT, call.offset);
+            } else {
+                self.gl
+                    .draw_arrays(call.primitive, call.offset, call.count.clamp(0, 6));
+            }
             self.gl.bind_vertex_array(None);
         }
-        // END SOLUTION
+    }
+
+    /// The last draw call of [`Gpu::draw_square`]; `None` before the first.
+    pub fn last_square_draw(&self) -> Option<DrawCall> {
+        self.last_square_draw
+    }
+
+    /// The colour square's VAO (for tests: which attributes it feeds).
+    pub fn square_vao(&self) -> glow::VertexArray {
+        self.square_vao
     }
 
     /// Reads the element buffer back from the GPU (for tests: what is really there).

@@ -80,6 +80,11 @@ impl Vjezba3 {
         &self.gpu
     }
 
+    /// The program of the colour square (for tests: the colour is its uniform `u_color`).
+    pub fn square_shader(&self) -> &Shader {
+        &self.flat
+    }
+
     /// The centre of the colour square in logical window pixels (origin top-left).
     pub fn square_centre() -> (u32, u32) {
         let c = SQUARE_MARGIN + SQUARE_SIDE / 2;
@@ -135,7 +140,7 @@ impl Vjezba3 {
 
     /// Draws the colour square: a black frame, the colour, and under it a bar in the selected
     /// component's primary colour, each with `glDrawArrays` + `GL_TRIANGLES` and a uniform colour.
-    fn draw_square(&self, size: (u32, u32), scale_factor: f64) {
+    fn draw_square(&mut self, size: (u32, u32), scale_factor: f64) {
         let px = |logical: u32| (f64::from(logical) * scale_factor).round() as u32;
         let (m, s, f, bar) = (
             px(SQUARE_MARGIN),

@@ -118,6 +118,66 @@ fn corner_square_shows_the_current_colour_at_once() {
     assert_eq!(run.gl_errors(), 0);
 }
 
+/// Lab 3.2: the square is drawn with `glDrawArrays` and `GL_TRIANGLES` (the call recorded as it was
+/// made: six vertices, two triangles), and its colour reaches the shaders as a uniform, as in
+/// example 1 of primjerOpenGL: the square's program reads no vertex attribute but the position, has
+/// the vec3 uniform `u_color`, and the square shows the current colour as it changes.
+#[test]
+fn the_square_is_drawn_with_draw_arrays_triangles_and_a_uniform_colour() {
+    use irg_core::glow::HasContext;
+    let Some(mut run) = testing::run::<Vjezba3>(Some(SIZE), "") else {
+        return;
+    };
+    assert_eq!(
+        run.exercise().gpu().last_square_draw(),
+        Some(DrawCall {
+            elements: false,
+            primitive: glow::TRIANGLES,
+            count: 6,
+            offset: 0,
+        })
+    );
+    let program = run.exercise().square_shader().program();
+    let gl = run.ctx().gl();
+    // SAFETY: queries of a linked program on the run's current context.
+    let (attributes, uniforms) = unsafe {
+        let attributes: Vec<String> = (0..gl.get_active_attributes(program))
+            .filter_map(|i| gl.get_active_attribute(program, i))
+            .map(|a| a.name)
+            .collect();
+        let uniforms: Vec<(String, u32)> = (0..gl.get_active_uniforms(program))
+            .filter_map(|i| gl.get_active_uniform(program, i))
+            .map(|u| (u.name, u.utype))
+            .collect();
+        (attributes, uniforms)
+    };
+    assert_eq!(attributes.len(), 1, "only the position: {attributes:?}");
+    assert!(
+        uniforms.contains(&("u_color".to_string(), glow::FLOAT_VEC3)),
+        "{uniforms:?}"
+    );
+    let (x, y) = Vjezba3::square_centre();
+    for (script, colour) in [
+        ("key 5", PALETTE[4]),
+        (
+            "key 2; key g; key minus",
+            PALETTE[1] - Vec3::new(0.0, 0.1, 0.0),
+        ),
+    ] {
+        run.script(script);
+        assert!(
+            near(run.pixel(x, y), rgb8(colour.into()), 1),
+            "{script}: {:?}",
+            run.pixel(x, y)
+        );
+        assert_eq!(
+            run.exercise().gpu().last_square_draw().map(|c| c.primitive),
+            Some(glow::TRIANGLES)
+        );
+    }
+    assert_eq!(run.gl_errors(), 0);
+}
+
 #[test]
 fn clicks_map_to_ndc_for_any_window_size() {
     let Some(mut run) = testing::run::<Vjezba3>(Some((400, 200)), "click 300 50") else {
