@@ -514,6 +514,9 @@ pub const LABS: &[Lab] = &[
                 &[
                     "default_view_is_figure_5_2c",
                     "key_r_draws_the_manuals_figure_5_2c_in_a_square",
+                    "the_projection_is_glams_frustum_of_the_view_volume",
+                    "each_matrix_is_its_own_uniform",
+                    "objects_of_one_mesh_and_shader_bind_the_vao_once_per_frame",
                 ],
             ),
             required(
@@ -606,6 +609,7 @@ pub const LABS: &[Lab] = &[
                     "scale_equals_glam",
                     "rotate_equals_glam",
                     "own_matrices_equal_glams",
+                    "each_own_matrix_is_its_own_uniform",
                 ],
             ),
             required(

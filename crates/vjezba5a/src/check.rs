@@ -4,6 +4,7 @@
 use std::collections::BTreeSet;
 
 use irg_core::glam::{Mat4, Vec2, Vec3};
+use irg_core::glow::{self, HasContext};
 
 use irg_core::scene::Transform;
 
@@ -369,4 +370,31 @@ pub fn compare_wires(
         }
     }
     Ok(())
+}
+
+/// The names of the program's active `mat4` uniforms, as GL reports them (`glGetActiveUniform`),
+/// sorted: what a test of lab 5.2's step 6 ("each matrix as its own uniform") looks at.
+pub fn mat4_uniforms(gl: &glow::Context, program: glow::Program) -> Vec<String> {
+    // SAFETY: queries of a linked program on the current context.
+    let mut names: Vec<String> = unsafe {
+        (0..gl.get_active_uniforms(program))
+            .filter_map(|i| gl.get_active_uniform(program, i))
+            .filter(|u| u.utype == glow::FLOAT_MAT4)
+            .map(|u| u.name)
+            .collect()
+    };
+    names.sort();
+    names
+}
+
+/// The value GL holds in the program's `mat4` uniform `name` (`glGetUniformfv`), `None` when the
+/// program has no such active uniform.
+pub fn uniform_mat4(gl: &glow::Context, program: glow::Program, name: &str) -> Option<Mat4> {
+    let mut cols = [0.0f32; 16];
+    // SAFETY: reads 16 floats of an active mat4 uniform of a linked program.
+    unsafe {
+        let location = gl.get_uniform_location(program, name)?;
+        gl.get_uniform_f32(program, &location, &mut cols);
+    }
+    Some(Mat4::from_cols_array(&cols))
 }

@@ -20,8 +20,8 @@ pub const HEAD: &str = "glava/glava.obj";
 /// Who builds the matrices: lab 5a lets glam do it, lab 5b uses its own functions.
 #[derive(Debug, Clone, Copy)]
 pub enum MatrixSource {
-    /// `Mat4::look_at_rh` ([`glam_look_at`]), `Mat4::perspective_rh_gl` / `Mat4::frustum_rh_gl`
-    /// ([`Lab5Scene::projection_matrix`]) and the renderer's `Transform::model_matrix` (lab 5.2.1).
+    /// `Mat4::look_at_rh` ([`glam_look_at`]), `Mat4::frustum_rh_gl` ([`Lab5Scene::projection_matrix`])
+    /// and the renderer's `Transform::model_matrix` (lab 5.2.1).
     Glam,
     /// Lab 5b's `look_at`, `frustum` and `translate3d * rotate3d * scale3d` (lab 5.2.2).
     Own(Builders),
@@ -355,15 +355,16 @@ impl Lab5Scene {
     /// Lab 5a's projection by glam: the manual's frustum in its check, else the camera's.
     fn glam_projection(&self, size: (u32, u32)) -> Mat4 {
         // BEGIN SOLUTION
-        // task: lab 5a (5.2.1, step 5): the perspective projection with glam: the manual's frustum(-0.5, 0.5, -0.5, 0.5, 1, 100) (Mat4::frustum_rh_gl) in the check of key R, else the camera's (Camera::perspective_matrix)
+        // task: lab 5a (5.2.1, step 5): the perspective projection with glam's frustum (Mat4::frustum_rh_gl): the manual's frustum(-0.5, 0.5, -0.5, 0.5, 1, 100) in the check of key R, else the camera's view volume (Camera::frustum_bounds)
         // starter: missing!();
         // starter: let _ = size;
         // starter: Mat4::IDENTITY
-        if self.manual_check() {
-            let [l, r, b, t, n, f] = MANUAL_FRUSTUM;
-            return Mat4::frustum_rh_gl(l, r, b, t, n, f);
-        }
-        self.camera.perspective_matrix(size.0, size.1)
+        let [l, r, b, t, n, f] = if self.manual_check() {
+            MANUAL_FRUSTUM
+        } else {
+            self.camera.frustum_bounds(size.0, size.1)
+        };
+        Mat4::frustum_rh_gl(l, r, b, t, n, f)
         // END SOLUTION
     }
 
@@ -392,7 +393,7 @@ impl Lab5Scene {
                 self.renderer.draw(view, projection, per_shader);
             }
             MatrixSource::Own(_) => {
-                let mut bound: Option<u32> = None;
+                let mut bound: Option<(MeshId, u32)> = None;
                 for (i, object) in self
                     .renderer
                     .objects
@@ -400,17 +401,19 @@ impl Lab5Scene {
                     .enumerate()
                     .filter(|(_, o)| o.visible)
                 {
-                    let program = object.shader.program().0.get();
-                    if bound != Some(program) {
-                        bound = Some(program);
+                    let key = (object.mesh, object.shader.program().0.get());
+                    let mesh = self.renderer.mesh(object.mesh);
+                    if bound != Some(key) {
+                        bound = Some(key);
                         object.shader.bind();
                         object.shader.set_mat4("u_view", view);
                         object.shader.set_mat4("u_projection", projection);
                         per_shader(&object.shader);
+                        mesh.bind();
                     }
                     object.shader.set_mat4("u_model", &self.model_matrix(i));
                     object.material.apply(&object.shader);
-                    self.renderer.mesh(object.mesh).draw();
+                    mesh.draw_bound();
                 }
             }
         }

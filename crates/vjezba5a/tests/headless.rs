@@ -1,10 +1,12 @@
 //! vjezba5a on an offscreen context: the picture of figure 5.2c, the steering of chapter 5.2.3 and
 //! the extras.
 
-use irg_core::glam::{Quat, Vec3};
+use irg_core::glam::{Mat4, Quat, Vec3};
 use irg_core::scene::{Camera, Transform};
 use irg_core::testing::{self, assert_golden, rgb8, Tolerance};
-use vjezba5a::check::{compare_wires, scene_segments, to_image, wire_near, Picture};
+use vjezba5a::check::{
+    compare_wires, mat4_uniforms, scene_segments, to_image, uniform_mat4, wire_near, Picture,
+};
 use vjezba5a::{Selection, Vjezba5a, CLEAR};
 
 const SIZE: (u32, u32) = (320, 240);
@@ -36,6 +38,97 @@ fn default_view_is_figure_5_2c() {
     check_picture(&run).unwrap();
     run.script("resize 480 240");
     check_picture(&run).unwrap();
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Lab 5.2.1 builds the projection with glm's `frustum`: it is glam's `Mat4::frustum_rh_gl` of the
+/// camera's view volume, to the last bit, for several view volumes and window sizes (a matrix
+/// from a field of view, `perspective_rh_gl`, rounds differently for some of them), and in the
+/// manual's check (key R) the manual's frustum(-0.5, 0.5, -0.5, 0.5, 1, 100) itself.
+#[test]
+fn the_projection_is_glams_frustum_of_the_view_volume() {
+    let Some(mut run) = testing::run::<Vjezba5a>(Some(SIZE), "") else {
+        return;
+    };
+    for (half_height, near, far) in [
+        (0.5, 1.0, 100.0),
+        (0.17, 0.3, 40.0),
+        (0.8, 1.7, 9.0),
+        (0.33, 0.05, 500.0),
+        (1.1, 0.7, 60.0),
+    ] {
+        for (w, h) in [(320, 240), (901, 599), (240, 333), (1000, 1000)] {
+            let camera = &mut run.exercise_mut().scene.camera;
+            (camera.half_height, camera.near, camera.far) = (half_height, near, far);
+            let aspect = w as f32 / h as f32;
+            let (t, r) = (half_height, half_height * aspect);
+            let frustum = Mat4::frustum_rh_gl(-r, r, -t, t, near, far);
+            let got = run.exercise().scene.projection_matrix((w, h));
+            assert_eq!(
+                got.to_cols_array().map(f32::to_bits),
+                frustum.to_cols_array().map(f32::to_bits),
+                "{w}x{h}, ±{half_height} at {near}..{far}: {got} vs {frustum}"
+            );
+        }
+    }
+    run.exercise_mut().scene.camera = Camera::default();
+    run.script("key r");
+    assert_eq!(
+        run.exercise().scene.projection_matrix(SIZE),
+        Mat4::frustum_rh_gl(-0.5, 0.5, -0.5, 0.5, 1.0, 100.0)
+    );
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Lab 5.2, step 6: each matrix reaches the shader as its own uniform. The wire program's mat4
+/// uniforms are exactly u_model, u_view and u_projection (no product of them), and after a frame
+/// GL holds in them (read back with glGetUniform) the view and projection the frame was drawn
+/// with and the model matrix of the object drawn last, object 2.
+#[test]
+fn each_matrix_is_its_own_uniform() {
+    let Some(mut run) = testing::run::<Vjezba5a>(Some(SIZE), "") else {
+        return;
+    };
+    let scene = &run.exercise().scene;
+    let program = scene.renderer.objects[0].shader.program();
+    let gl = run.ctx().gl();
+    assert_eq!(
+        mat4_uniforms(gl, program),
+        ["u_model", "u_projection", "u_view"]
+    );
+    let (view, projection) = run.exercise().view_projection(SIZE);
+    let read = |name| uniform_mat4(gl, program, name).expect("an active uniform");
+    assert_eq!(read("u_view"), view);
+    assert_eq!(read("u_projection"), projection);
+    assert_eq!(read("u_model"), scene.model_matrix(1));
+    assert_ne!(scene.model_matrix(1), scene.model_matrix(0));
+    // After the camera moves, the uniforms follow.
+    run.script("down w; frames 10; up w");
+    let (view, _) = run.exercise().view_projection(SIZE);
+    let scene = &run.exercise().scene;
+    let program = scene.renderer.objects[0].shader.program();
+    assert_eq!(uniform_mat4(run.ctx().gl(), program, "u_view"), Some(view));
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Panel 4a's way (5.2.1): the two instances share the mesh and the shader, so a frame binds their
+/// VAO once and draws twice; with the robot head (key H) as well.
+#[test]
+fn objects_of_one_mesh_and_shader_bind_the_vao_once_per_frame() {
+    let Some(mut run) = testing::run::<Vjezba5a>(Some(SIZE), "") else {
+        return;
+    };
+    for script in ["", "key h"] {
+        run.script(script);
+        let before = run.exercise().scene.mesh().binds();
+        run.frame();
+        run.frame();
+        assert_eq!(
+            run.exercise().scene.mesh().binds() - before,
+            2,
+            "{script:?}: one bind per frame for both objects"
+        );
+    }
     assert_eq!(run.gl_errors(), 0);
 }
 

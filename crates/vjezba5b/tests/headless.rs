@@ -4,8 +4,8 @@
 use irg_core::glam::{Mat4, Vec3};
 use irg_core::testing::{self, assert_golden, compare, rgb8, Tolerance};
 use vjezba5a::check::{
-    check_manual_square, compare_wires, scene_segments, Picture, MANUAL_PROJECTION_TABLE,
-    MANUAL_VIEW_TABLE, TABLE_TOLERANCE,
+    check_manual_square, compare_wires, mat4_uniforms, scene_segments, uniform_mat4, Picture,
+    MANUAL_PROJECTION_TABLE, MANUAL_VIEW_TABLE, TABLE_TOLERANCE,
 };
 use vjezba5a::{MatrixSource, Vjezba5a, CLEAR, DROP_Z};
 use vjezba5b::Vjezba5b;
@@ -189,4 +189,29 @@ fn golden_figure_5_2b() {
         return;
     };
     assert_golden("vjezba5b-figure-5.2b", &run.image, Tolerance::default());
+}
+
+/// Lab 5.2, step 6, with the program's own matrices: u_model, u_view and u_projection are the wire
+/// program's only mat4 uniforms, and after a frame they hold (read back from GL) the matrices the
+/// frame was drawn with: object 2's model matrix (drawn last), the view and the projection.
+#[test]
+fn each_own_matrix_is_its_own_uniform() {
+    let Some(run) = testing::run::<Vjezba5b>(Some((240, 240)), "") else {
+        return;
+    };
+    let scene = &run.exercise().scene;
+    let program = scene.renderer.objects[0].shader.program();
+    let gl = run.ctx().gl();
+    assert_eq!(
+        mat4_uniforms(gl, program),
+        ["u_model", "u_projection", "u_view"]
+    );
+    let (view, projection) = run.exercise().view_projection((240, 240));
+    assert_eq!(uniform_mat4(gl, program, "u_view"), Some(view));
+    assert_eq!(uniform_mat4(gl, program, "u_projection"), Some(projection));
+    assert_eq!(
+        uniform_mat4(gl, program, "u_model"),
+        Some(scene.model_matrix(1))
+    );
+    assert_eq!(run.gl_errors(), 0);
 }

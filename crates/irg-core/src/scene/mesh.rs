@@ -147,6 +147,7 @@ pub struct Mesh {
     vbo: glow::Buffer,
     ebo: glow::Buffer,
     uploads: u32,
+    binds: std::cell::Cell<u32>,
 }
 
 impl Mesh {
@@ -203,6 +204,7 @@ impl Mesh {
             vbo,
             ebo,
             uploads: 0,
+            binds: std::cell::Cell::new(0),
         };
         mesh.configure();
         Ok(mesh)
@@ -333,9 +335,22 @@ impl Mesh {
 
     /// Binds the VAO and draws all triangles with `glDrawElements`.
     pub fn draw(&self) {
-        // SAFETY: the VAO holds a valid EBO of `indices.len()` u32 indices.
+        self.bind();
+        self.draw_bound();
+    }
+
+    /// Binds the VAO (counted, see [`Mesh::binds`]), for several [`Mesh::draw_bound`] in a row.
+    pub fn bind(&self) {
+        // SAFETY: the VAO belongs to this mesh.
+        unsafe { self.gl.bind_vertex_array(Some(self.vao)) };
+        self.binds.set(self.binds.get() + 1);
+    }
+
+    /// Draws all triangles with `glDrawElements`, with this mesh's VAO already bound by
+    /// [`Mesh::bind`] (as the renderer does once per group of objects).
+    pub fn draw_bound(&self) {
+        // SAFETY: the caller bound this mesh's VAO, whose EBO holds `indices.len()` u32 indices.
         unsafe {
-            self.gl.bind_vertex_array(Some(self.vao));
             self.gl.draw_elements(
                 glow::TRIANGLES,
                 self.indices.len() as i32,
@@ -343,6 +358,12 @@ impl Mesh {
                 0,
             );
         }
+    }
+
+    /// How many times the VAO was bound ([`Mesh::bind`], [`Mesh::draw`]): tests check that a
+    /// group of objects sharing the mesh binds it once.
+    pub fn binds(&self) -> u32 {
+        self.binds.get()
     }
 
     /// The VAO, for exercises that issue their own draw calls.

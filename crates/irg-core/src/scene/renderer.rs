@@ -126,6 +126,8 @@ impl Renderer {
                 object.shader.set_mat4("u_view", view);
                 object.shader.set_mat4("u_projection", projection);
                 per_shader(&object.shader);
+                // After `per_shader`, which may draw with another VAO of its own.
+                mesh.bind();
             }
             let model = object.transform.model_matrix();
             object.shader.set_mat4("u_model", &model);
@@ -133,7 +135,7 @@ impl Renderer {
                 .shader
                 .set_mat3("u_normal_matrix", &crate::math::normal_matrix(&model));
             object.material.apply(&object.shader);
-            mesh.draw();
+            mesh.draw_bound();
             stats.draws += 1;
         }
         stats
