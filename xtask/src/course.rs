@@ -729,6 +729,7 @@ pub const LABS: &[Lab] = &[
                 "the Bezier curve made in a geometry shader",
                 &[
                     "geometry_shader_draws_the_same_cubics",
+                    "geometry_shader_draws_as_many_points_as_its_primitive_holds",
                 ],
             ),
             extra(

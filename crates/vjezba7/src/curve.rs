@@ -209,6 +209,7 @@ pub struct Curve {
     arc: ArcLength,
     error: Option<CurveError>,
     lines: Lines,
+    draws: std::cell::Cell<u32>,
 }
 
 impl Curve {
@@ -235,6 +236,7 @@ impl Curve {
             arc: ArcLength::default(),
             error: None,
             lines: Lines::new(gl)?,
+            draws: std::cell::Cell::new(0),
         };
         curve.refresh();
         Ok(curve)
@@ -380,6 +382,13 @@ impl Curve {
     /// colour, as shaders/common/lines.vert expects). Nothing is sent here.
     pub fn draw(&self) {
         self.lines.draw(glow::LINE_STRIP);
+        self.draws.set(self.draws.get() + 1);
+    }
+
+    /// How many times [`Curve::draw`] was called, i.e. the CPU's samples were drawn (tests see from
+    /// it whether the geometry shader drew a curve instead).
+    pub fn draws(&self) -> u32 {
+        self.draws.get()
     }
 }
 

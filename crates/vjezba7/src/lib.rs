@@ -1,6 +1,6 @@
 //! Lab 7: Bezier curves. The user flies the camera (as in lab 5a) and adds control points at the
 //! camera's position; after each point the control polygon (black), the approximating Bezier curve
-//! of all points (purple) and the interpolating cubic through the last four (cyan) are redrawn
+//! of all points (purple) and the interpolating cubic through the last four (blue) are redrawn
 //! (figure 7.1a). Space flies the eye along the interpolating curve at a constant speed, looking
 //! at the origin (figure 7.1b).
 //!
@@ -29,9 +29,9 @@ pub const BACKGROUND: [f32; 3] = [0.93, 0.93, 0.9];
 pub const POLYGON: [f32; 3] = [0.0, 0.0, 0.0];
 /// The approximating curve (figure 7.1a: purple).
 pub const APPROXIMATING: [f32; 3] = [0.6, 0.0, 0.75];
-/// The interpolating curve (figure 7.1a: cyan, a little darker than pure cyan to show on the light
-/// background).
-pub const INTERPOLATING: [f32; 3] = [0.0, 0.7, 0.8];
+/// The interpolating curve (figure 7.1a: "modra", blue, as lab 1's lines; a deeper blue than the z
+/// axis's pure blue, so the two stay apart).
+pub const INTERPOLATING: [f32; 3] = [0.1, 0.25, 0.85];
 /// The reference model.
 pub const MODEL: [f32; 3] = [0.62, 0.62, 0.62];
 /// The model used when none is given on the command line.
@@ -42,6 +42,9 @@ pub const DEFAULT_SAMPLES: usize = 64;
 pub const MAX_SAMPLES: usize = 256;
 /// Most samples the geometry shader emits (its `max_vertices`, shaders/vjezba7/curve.geom).
 pub const GS_MAX_SAMPLES: usize = 64;
+/// Most control points the geometry shader takes: the six vertices of its input primitive,
+/// `triangles_adjacency`, the largest of OpenGL 3.3.
+pub const GS_MAX_POINTS: usize = 6;
 /// Flight speed at the start, in units per second.
 pub const DEFAULT_SPEED: f32 = 1.0;
 /// Half the size of the cross that marks each control point.
@@ -98,7 +101,8 @@ const OWN_CONTROLS: &[Control] = &[
     },
     Control {
         keys: "G",
-        action: "build the cubic in the geometry shader (lines_adjacency: 4 points) on/off",
+        action:
+            "build the curves in the geometry shader (triangles_adjacency: up to 6 points) on/off",
     },
     Control {
         keys: "N",
@@ -131,7 +135,7 @@ pub struct Vjezba7 {
     orientations: Vec<Quat>,
     /// Purple: the approximating Bezier curve of all points.
     pub approximating: Curve,
-    /// Cyan: the interpolating cubic of the last four points (or through all with
+    /// Blue: the interpolating cubic of the last four points (or through all with
     /// [`Vjezba7::n_point`]); the flight follows it.
     pub interpolating: Curve,
     /// Distance flown along the interpolating curve while the flight runs.
@@ -146,6 +150,9 @@ pub struct Vjezba7 {
     pub n_point: bool,
     /// Whether the model is drawn as a wireframe (else flat).
     pub wireframe: bool,
+    /// What was last said about the curves the geometry shader leaves to the CPU, so it is said
+    /// once when it changes, not at every point.
+    gs_note: String,
     polygon: Lines,
     markers: Lines,
     axes: Lines,
@@ -215,14 +222,13 @@ impl Vjezba7 {
             })
             .collect();
         self.markers.set(&crosses, &[black]);
-        if let Some(last_four) = self
-            .points
-            .len()
-            .checked_sub(4)
-            .map(|start| &self.points[start..])
-        {
-            self.gs_points.set(last_four, &[black]);
+        // One triangles_adjacency primitive: the last six points, fewer padded with the last.
+        let start = self.points.len().saturating_sub(GS_MAX_POINTS);
+        let mut primitive = self.points[start..].to_vec();
+        if let Some(&last) = primitive.last() {
+            primitive.resize(GS_MAX_POINTS, last);
         }
+        self.gs_points.set(&primitive, &[black]);
         let kind = if self.n_point {
             CurveKind::InterpolatingN
         } else {
@@ -238,6 +244,33 @@ impl Vjezba7 {
         .collect();
         for p in problems {
             ctx.say(p);
+        }
+        self.say_what_the_cpu_draws(ctx);
+    }
+
+    /// With G on, says once (whenever it changes) which curve the geometry shader cannot take and
+    /// the CPU draws instead: more points than its input primitive holds, or the n-point curve.
+    fn say_what_the_cpu_draws(&mut self, ctx: &mut Ctx) {
+        let mut note = Vec::new();
+        if self.geometry_shader {
+            let n = self.points.len();
+            if n > GS_MAX_POINTS && self.approximating.error().is_none() {
+                note.push(format!(
+                    "the approximating curve of {n} points is drawn on the CPU: the geometry shader's input primitive, triangles_adjacency, holds at most {GS_MAX_POINTS} points"
+                ));
+            }
+            if self.n_point && self.interpolating.error().is_none() {
+                note.push(format!(
+                    "the interpolating curve through all {n} points is drawn on the CPU: the geometry shader builds only the cubic of the last four"
+                ));
+            }
+        }
+        let note = note.join("; ");
+        if note != self.gs_note {
+            if !note.is_empty() {
+                ctx.say(note.clone());
+            }
+            self.gs_note = note;
         }
     }
 
@@ -308,14 +341,18 @@ impl Vjezba7 {
         ctx.say(format!("{samples} samples per curve{gs}"));
     }
 
-    /// Whether the geometry shader draws the cyan cubic now (it takes exactly four points).
+    /// Whether the geometry shader draws the blue cubic now: it takes the last four of the points
+    /// in its primitive, whatever their number (four or more).
     fn gs_draws_interpolating(&self) -> bool {
         self.geometry_shader && !self.n_point && self.interpolating.error().is_none()
     }
 
-    /// Whether the geometry shader draws the purple curve now: only a cubic, i.e. four points.
+    /// Whether the geometry shader draws the purple curve now: 2 to [`GS_MAX_POINTS`] points, as
+    /// many as its input primitive holds.
     fn gs_draws_approximating(&self) -> bool {
-        self.geometry_shader && self.points.len() == 4 && self.approximating.error().is_none()
+        self.geometry_shader
+            && (2..=GS_MAX_POINTS).contains(&self.points.len())
+            && self.approximating.error().is_none()
     }
 }
 
@@ -352,6 +389,7 @@ impl Exercise for Vjezba7 {
             geometry_shader: false,
             n_point: false,
             wireframe: true,
+            gs_note: String::new(),
             polygon: lines()?,
             markers: lines()?,
             axes: Lines::axes(gl, AXES)?,
@@ -387,11 +425,12 @@ impl Exercise for Vjezba7 {
             Key::Char('g') => {
                 self.geometry_shader = !self.geometry_shader;
                 let how = if self.geometry_shader {
-                    "in the geometry shader (lines_adjacency: 4 points per cubic; the purple curve only for exactly 4 points, the n-point curve never)"
+                    "in the geometry shader (triangles_adjacency: up to 6 points per curve)"
                 } else {
                     "on the CPU"
                 };
                 ctx.say(format!("curves built {how}"));
+                self.say_what_the_cpu_draws(ctx);
             }
             Key::Char('n') => {
                 self.n_point = !self.n_point;
@@ -482,7 +521,7 @@ impl Exercise for Vjezba7 {
         }
         if self.geometry_shader {
             // BEGIN SOLUTION
-            // task: the geometry shader builds the curves: its last four control points as one lines_adjacency primitive, the samples as a uniform (7.2, extra task 3, 1.0 point)
+            // task: the geometry shader builds the curves: up to six control points as one triangles_adjacency primitive, their number and the samples as uniforms (7.2, extra task 3, 1.0 point)
             // starter: missing!();
             // starter: let _ = (&self.gs_shader, &self.gs_points);
             set_matrices(&self.gs_shader);
@@ -490,6 +529,8 @@ impl Exercise for Vjezba7 {
                 "u_samples",
                 self.approximating.samples().min(GS_MAX_SAMPLES) as i32,
             );
+            self.gs_shader
+                .set_i32("u_count", self.points.len().min(GS_MAX_POINTS) as i32);
             for (on, interpolate, color) in [
                 (self.gs_draws_interpolating(), true, INTERPOLATING),
                 (self.gs_draws_approximating(), false, APPROXIMATING),
@@ -497,7 +538,7 @@ impl Exercise for Vjezba7 {
                 if on {
                     self.gs_shader.set_bool("u_interpolate", interpolate);
                     self.gs_shader.set_vec3("u_color", Vec3::from(color));
-                    self.gs_points.draw(glow::LINES_ADJACENCY);
+                    self.gs_points.draw(glow::TRIANGLES_ADJACENCY);
                 }
             }
             // END SOLUTION

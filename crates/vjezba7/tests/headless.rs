@@ -4,10 +4,12 @@
 use image::RgbaImage;
 use irg_core::glam::{Mat4, Quat, Vec2, Vec3};
 use irg_core::scene::Camera;
-use irg_core::testing::{self, assert_golden, near, rgb8, TestRun, Tolerance};
+use irg_core::testing::{self, assert_golden, is_named, near, rgb8, Named, TestRun, Tolerance};
 use vjezba5a::check::{in_local_frame, segment_distance, to_image, MANUAL_KEY_AXES};
 use vjezba7::bezier::bezier_tangent;
-use vjezba7::{Curve, CurveKind, LookMode, Vjezba7, APPROXIMATING, INTERPOLATING, POLYGON};
+use vjezba7::{
+    Curve, CurveKind, LookMode, Vjezba7, APPROXIMATING, GS_MAX_POINTS, INTERPOLATING, POLYGON,
+};
 
 const SIZE: (u32, u32) = (900, 600);
 
@@ -194,15 +196,26 @@ fn scripted_points_draw_polygon_and_both_curves() {
         "{:?}",
         last_said(&run)
     );
-    let (black, purple, cyan) = (
+    let (black, purple, blue) = (
         count(&run.image, POLYGON),
         count(&run.image, APPROXIMATING),
         count(&run.image, INTERPOLATING),
     );
     assert!(
-        black > 300 && purple > 200 && cyan > 300,
-        "black {black}, purple {purple}, cyan {cyan}"
+        black > 300 && purple > 200 && blue > 300,
+        "black {black}, purple {purple}, blue {blue}"
     );
+    // The colours figure 7.1a names, by hue: the approximating curve purple ("purpurna"), the
+    // interpolating one blue ("modra", as lab 1's lines).
+    for (color, name) in [(APPROXIMATING, Named::Purple), (INTERPOLATING, Named::Blue)] {
+        let pixels = pixels_of(&run.image, color);
+        assert!(
+            pixels
+                .iter()
+                .all(|&(x, y)| is_named(run.pixel(x as u32, y as u32), name)),
+            "{color:?} is not {name:?}"
+        );
+    }
     // The axes are there too.
     assert!(count(&run.image, [1.0, 0.0, 0.0]) > 50 && count(&run.image, [0.0, 1.0, 0.0]) > 50);
     assert_eq!(run.gl_errors(), 0);
@@ -442,6 +455,93 @@ fn geometry_shader_draws_the_same_cubics() {
     assert_eq!(run.gl_errors(), 0);
 }
 
+/// Extra 3, "limited in the number of points by the input primitive": with G, for 2 to 7 points
+/// (the test's own, seen from a camera it places), the geometry shader draws the approximating
+/// curve of up to six points (triangles_adjacency's six vertices) and the interpolating cubic of
+/// the last four from four points on: the CPU's curve is not drawn (`Curve::draws`), and the
+/// pixels lie on de Casteljau's curve of all points and Lagrange's cubic through the last four.
+/// With seven points the CPU draws the approximating curve, and the console says so.
+#[test]
+fn geometry_shader_draws_as_many_points_as_its_primitive_holds() {
+    let size = (480, 320);
+    let Some(mut run) = testing::run::<Vjezba7>(Some(size), "key g") else {
+        return;
+    };
+    assert!(run.exercise().geometry_shader);
+    let all = [
+        Vec3::new(-1.6, -0.8, 0.2),
+        Vec3::new(-1.0, 1.0, -0.3),
+        Vec3::new(-0.3, -0.7, 0.4),
+        Vec3::new(0.3, 0.9, 0.0),
+        Vec3::new(0.9, -1.0, -0.4),
+        Vec3::new(1.4, 0.5, 0.3),
+        Vec3::new(1.8, -0.3, 0.0),
+    ]
+    .map(|p| p * 1.5);
+    assert_eq!(GS_MAX_POINTS, 6);
+    for n in 2..=7 {
+        let (ex, ctx) = run.exercise_and_ctx();
+        ex.clear_points(ctx);
+        ex.camera = Camera::looking_at(Vec3::new(0.3, 0.4, 6.0), Vec3::ZERO, Vec3::Y);
+        for &p in &all[..n] {
+            ex.add_point(ctx, p, Quat::IDENTITY);
+        }
+        let (cpu_approximating, cpu_interpolating) = (
+            run.exercise().approximating.draws(),
+            run.exercise().interpolating.draws(),
+        );
+        run.frame();
+        let ex = run.exercise();
+        let points = &all[..n];
+        assert_eq!(
+            ex.approximating.draws() > cpu_approximating,
+            n > 6,
+            "{n} points: the CPU draws the approximating curve only beyond six"
+        );
+        if n >= 4 {
+            assert_eq!(
+                ex.interpolating.draws(),
+                cpu_interpolating,
+                "{n} points: the CPU draws the cubic"
+            );
+        }
+        let vp = camera_vp(&ex.camera, size);
+        let (near, covered, pixels) = curve_fit(
+            &run.image,
+            APPROXIMATING,
+            &projected_polyline(|t| de_casteljau(points, t), vp, size),
+        );
+        // Two points: the curve is the control polygon's one segment, which is drawn first and
+        // hides most of it at equal depth; what shows still lies on it.
+        let (least, along) = if n == 2 { (5, 0.0) } else { (100, 0.9) };
+        assert!(
+            pixels > least && near >= 0.97 && covered >= along,
+            "{n} points, approximating: {pixels} pixels, {near:.3} near, {covered:.3} covered"
+        );
+        if n >= 4 {
+            let four = last_four(points);
+            let (near, covered, pixels) = curve_fit(
+                &run.image,
+                INTERPOLATING,
+                &projected_polyline(|t| lagrange_cubic(four, t), vp, size),
+            );
+            assert!(
+                pixels > 100 && near >= 0.97 && covered >= 0.9,
+                "{n} points, interpolating: {pixels} pixels, {near:.3} near, {covered:.3} covered"
+            );
+        } else {
+            assert_eq!(count(&run.image, INTERPOLATING), 0, "{n} points");
+        }
+        assert_eq!(
+            run.said("the approximating curve of 7 points is drawn on the CPU"),
+            n == 7,
+            "{n} points: {:?}",
+            run.console()
+        );
+    }
+    assert_eq!(run.gl_errors(), 0);
+}
+
 #[test]
 fn n_point_curve_passes_through_every_point() {
     let script =
@@ -490,7 +590,7 @@ fn golden_images() {
 }
 
 /// Figure 7.1a where the CPU puts it: the purple pixels lie on the approximating Bezier curve of
-/// all four points (de Casteljau here) and the cyan ones on the cubic through them (Lagrange
+/// all four points (de Casteljau here) and the blue ones on the cubic through them (Lagrange
 /// here), both projected with the camera's matrices built here: at least 97 % of each colour's
 /// pixels within 2 px of its projected polyline, and the polyline drawn along at least 90 %.
 #[test]
@@ -509,7 +609,7 @@ fn curves_are_drawn_where_the_cpu_projects_them() {
             projected_polyline(|t| de_casteljau(&points, t), vp, SIZE),
         ),
         (
-            "interpolating (cyan)",
+            "interpolating (blue)",
             INTERPOLATING,
             projected_polyline(|t| lagrange_cubic(four, t), vp, SIZE),
         ),
