@@ -886,6 +886,15 @@ pub const LABS: &[Lab] = &[
                     "z_buffer_off_shows_the_chapters_errors",
                 ],
             ),
+            required(
+                "vertex normals by formula 8.1 for a model without them (8.2)",
+                &[
+                    "normals::tests::a_large_and_a_small_triangle_count_the_same",
+                    "normals::tests::cube_vertex_normals_are_the_mean_of_three_faces",
+                    "key_n_replaces_a_wrong_file_normal_by_formula_8_1",
+                    "key_m_shows_the_cube_as_the_cpu_model_says",
+                ],
+            ),
             extra(
                 5,
                 "another shading method, e.g. the cartoon shading of figure 8.7",

@@ -1,8 +1,10 @@
 //! Mesh preparation against the assimp import it follows: a generated OBJ
 //! of about a million triangles is (a) imported by assimp (`load_model`), then (b) prepared by our
-//! code as `Mesh::new` does before the upload: meshes merged, vertex normals by formula 8.1,
-//! attributes interleaved. (Lab 4's normalisation, one matrix over the positions, is the lab's own
-//! code, `vjezba4::normalize`, not the template's.) Both are timed in the same run
+//! code as `Mesh::new` does before the upload: meshes merged, tangent frames, attributes
+//! interleaved. (Lab 4's normalisation, one matrix over the positions, and lab 8's vertex normals
+//! by formula 8.1 are the labs' own code, `vjezba4::normalize` and `vjezba8c::vertex_normals`, not
+//! the template's; a mesh without normals in its file gets zero normals here, as in `Mesh::new`.)
+//! Both are timed in the same run
 //! and the ratio ours / import is printed; the goal is below 25 %. CPU only, no GL.
 //!
 //! Criterion then times the stages of (b) separately, with few samples. Without `--bench` (as
@@ -16,7 +18,6 @@ use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, Criterion, Throughput};
 use irg_core::assets::import::{load_model, MeshData, ModelData};
-use irg_core::geometry::vertex_normals;
 use irg_core::glam::Vec3;
 use irg_core::scene::{interleave, merge_meshes, tangent_frames};
 
@@ -55,8 +56,13 @@ fn prepare(model: &ModelData) -> Vec<f32> {
     interleave(&mesh.positions, &normals, &mesh.uvs, &tangents)
 }
 
+/// The file's normals, or zeros as `Mesh::new` gives a mesh before a lab's formula does.
 fn normals_of(mesh: &MeshData) -> Vec<Vec3> {
-    vertex_normals(&mesh.positions, &mesh.indices).unwrap_or_else(|e| panic!("{e}"))
+    if mesh.normals.is_empty() {
+        vec![Vec3::ZERO; mesh.positions.len()]
+    } else {
+        mesh.normals.clone()
+    }
 }
 
 /// Best of `runs` timings: the least disturbed measurement.
@@ -134,9 +140,6 @@ fn bench_stages(c: &mut Criterion, fx: &Fixture) {
     let normals = normals_of(&merged);
     group.bench_function("merge_meshes", |b| {
         b.iter(|| merge_meshes(black_box(&fx.model)))
-    });
-    group.bench_function("vertex_normals", |b| {
-        b.iter(|| normals_of(black_box(&merged)))
     });
     let frames = tangent_frames(&normals, &merged.tangents, &merged.bitangents);
     group.bench_function("interleave", |b| {

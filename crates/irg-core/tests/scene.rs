@@ -5,11 +5,12 @@
 use std::path::PathBuf;
 
 use irg_core::app::{Ctx, Exercise};
+use irg_core::assets::import::MeshData;
 use irg_core::assets::Assets;
-use irg_core::geometry::face_normal;
+use irg_core::geometry::{face_normal, GeometryError};
 use irg_core::gl::Shader;
 use irg_core::glam::{Mat4, Quat, Vec3};
-use irg_core::scene::{DrawStats, Mesh, Object, Renderer};
+use irg_core::scene::{DrawStats, Mesh, MeshError, Object, Renderer};
 use irg_core::testing::{self, TestRun};
 
 /// Only provides the context and one shader; the tests build meshes on its context themselves.
@@ -62,21 +63,56 @@ fn kocka_has_eight_vertices_and_twelve_outward_triangles() {
     assert_eq!(run.gl_errors(), 0);
 }
 
+/// A stand-in for a lab's normal formula (the template has none; lab 8's is vjezba8c's): every
+/// vertex's normal points away from the centroid of the positions.
+fn radial(positions: &[Vec3], _indices: &[u32]) -> Result<Vec<Vec3>, GeometryError> {
+    let centre = positions.iter().sum::<Vec3>() / positions.len().max(1) as f32;
+    Ok(positions
+        .iter()
+        .map(|p| (*p - centre).normalize_or_zero())
+        .collect())
+}
+
+fn one_normal_too_few(positions: &[Vec3], indices: &[u32]) -> Result<Vec<Vec3>, GeometryError> {
+    let mut n = radial(positions, indices)?;
+    n.pop();
+    Ok(n)
+}
+
+/// A file without normals gives zero normals until the lab's formula is set; then the formula's
+/// normals, computed again from the new positions when the mesh is transformed; file normals turn
+/// with the normal matrix. Each change is one upload.
 #[test]
-fn apply_transform_rewrites_the_data_and_uploads_once() {
+fn normals_come_from_the_file_or_the_labs_formula() {
     let Some(mut run) = start() else { return };
-    let (mut mesh, _) = Mesh::load(run.ctx().gl_rc(), &resource("kocka.obj")).unwrap();
-    let (positions, normals) = (mesh.positions().to_vec(), mesh.normals().to_vec());
+    let gl = run.ctx().gl_rc().clone();
+    let (mut mesh, _) = Mesh::load(&gl, &resource("kocka.obj")).unwrap();
+    assert!(mesh.normals().iter().all(|n| *n == Vec3::ZERO));
+    assert!(!mesh.computed_normals());
+    assert!(
+        !mesh.use_computed_normals(true),
+        "no formula: nothing to compute"
+    );
     assert_eq!(mesh.uploads(), 1, "one upload when the mesh is made");
+    assert!(matches!(
+        mesh.set_normal_formula(one_normal_too_few),
+        Err(MeshError::Attribute { .. })
+    ));
+    mesh.set_normal_formula(radial).unwrap();
+    assert!(mesh.computed_normals());
+    assert_eq!(mesh.normals(), radial(mesh.positions(), &[]).unwrap());
+    assert_eq!(mesh.uploads(), 2);
+
+    let (positions, normals) = (mesh.positions().to_vec(), mesh.normals().to_vec());
     let turn = Quat::from_rotation_y(std::f32::consts::FRAC_PI_2);
     let m = Mat4::from_translation(Vec3::new(1.0, 2.0, 3.0))
         * Mat4::from_quat(turn)
         * Mat4::from_scale(Vec3::splat(3.0));
     mesh.apply_transform(m);
-    assert_eq!(mesh.uploads(), 2);
+    assert_eq!(mesh.uploads(), 3);
     for (i, (p, n)) in positions.iter().zip(&normals).enumerate() {
         assert!(mesh.positions()[i].abs_diff_eq(m.transform_point3(*p), 1e-5));
-        // Uniform scale and a rotation: the normal only turns and stays unit length.
+        // Computed again from the moved positions: radial normals only turn with the body.
         assert!(
             mesh.normals()[i].abs_diff_eq(turn * *n, 1e-5),
             "{} vs {}",
@@ -86,8 +122,34 @@ fn apply_transform_rewrites_the_data_and_uploads_once() {
     }
     // Frames draw without sending anything again.
     run.script("frames 3");
-    assert_eq!(mesh.uploads(), 2);
-    drop(mesh);
+    assert_eq!(mesh.uploads(), 3);
+
+    // File normals stay the file's (the formula only on request) and turn with the mesh.
+    let data = MeshData {
+        name: "tilted".into(),
+        positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+        normals: vec![Vec3::new(0.0, 0.6, 0.8); 3],
+        uvs: Vec::new(),
+        tangents: Vec::new(),
+        bitangents: Vec::new(),
+        indices: vec![0, 1, 2],
+        material_index: 0,
+    };
+    let mut file = Mesh::new(&gl, &data).unwrap();
+    file.set_normal_formula(radial).unwrap();
+    assert!(!file.computed_normals());
+    file.apply_transform(Mat4::from_quat(turn));
+    assert!(file
+        .normals()
+        .iter()
+        .all(|n| n.abs_diff_eq(turn * Vec3::new(0.0, 0.6, 0.8), 1e-5)));
+    assert!(file.use_computed_normals(true));
+    assert!(!file.use_computed_normals(false));
+    assert!(file
+        .normals()
+        .iter()
+        .all(|n| n.abs_diff_eq(turn * Vec3::new(0.0, 0.6, 0.8), 1e-5)));
+    drop((mesh, file));
     assert_eq!(run.gl_errors(), 0);
 }
 

@@ -54,8 +54,11 @@ impl Scene {
         let mut texture_paths: Vec<PathBuf> = Vec::new();
         let mut model = |scene: &mut Scene, path: &Path| -> anyhow::Result<Model> {
             // A missing texture is only a warning; the body keeps its material colour.
-            let (mesh, mtl) = Mesh::load_with_material(ctx.gl_rc(), path)
+            let (mut mesh, mtl) = Mesh::load_with_material(ctx.gl_rc(), path)
                 .with_context(|| format!("loading {}", path.display()))?;
+            // A model without normals (a head given on the command line) gets lab 8's, formula 8.1.
+            mesh.set_normal_formula(vjezba8c::vertex_normals)
+                .with_context(|| format!("the normals of {}", path.display()))?;
             let texture = match mtl.texture(TextureKind::Diffuse) {
                 Some(p) => Some(match texture_paths.iter().position(|q| q == p) {
                     Some(i) => i,

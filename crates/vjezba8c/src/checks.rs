@@ -894,6 +894,23 @@ pub fn assert_cube_matches_cpu<M: Method>() -> usize {
         return 0;
     };
     assert!(run.exercise().show_cube && run.exercise().shown_mesh().computed_normals());
+    // The normals the pixels are predicted from are formula 8.1's, worked out here: at each corner
+    // the normalised sum of the unit normals of the triangles there.
+    let mesh = run.exercise().shown_mesh();
+    for (v, n) in mesh.positions().iter().zip(mesh.normals()) {
+        let sum: Vec3 = mesh
+            .indices()
+            .chunks_exact(3)
+            .map(|t| [0, 1, 2].map(|k| mesh.positions()[t[k] as usize]))
+            .filter(|p| p.contains(v))
+            .map(|[a, b, c]| (b - a).cross(c - a).normalize())
+            .sum();
+        assert!(
+            (*n - sum.normalize()).length() < 1e-5,
+            "the cube's normal at {v}: {n}, formula 8.1 gives {}",
+            sum.normalize()
+        );
+    }
     // The light (and its marker) behind this eye.
     run.exercise_mut().camera = Camera::looking_at(Vec3::new(-2.5, 2.0, 3.5), Vec3::ZERO, Vec3::Y);
     run.script("frames 1");

@@ -276,7 +276,8 @@ fn add_model(
     shader: &Shader,
     path: &std::path::Path,
 ) -> anyhow::Result<usize> {
-    let (mut mesh, material) = Mesh::load(ctx.gl_rc(), path)
+    // Formula 8.1 for a model without normals (the cube), and for key N.
+    let (mut mesh, material) = crate::normals::load_model(ctx, path)
         .with_context(|| format!("cannot load the model {}", path.display()))?;
     vjezba4::normalize(&mut mesh)
         .with_context(|| format!("the model {} has no extent", path.display()))?;

@@ -7,10 +7,13 @@
 //! and only name their shaders; the Phong model itself is one file, [`LIGHTING`], that each links
 //! into the stage that lights. [`lighting`] is the same model on the CPU with the switches of the
 //! extras ([`LightingOptions`]), the reference of [`checks`], the headless checks all three run.
+//! [`normals`] holds the lab's vertex normals by formula 8.1, which labs 8 to 10 give to every
+//! mesh they load ([`load_model`]).
 
 pub mod checks;
 mod demo;
 pub mod lighting;
+pub mod normals;
 
 use irg_core::gl::{ShaderSource, ShaderStage};
 
@@ -22,6 +25,7 @@ pub use lighting::{
     phong, phong_terms, reflect, Components, LightArrayUniforms, LightingOptions, PhongTerms,
     ToneMap, TOON_BANDS, TOON_NORMAL_MIX,
 };
+pub use normals::{load_model, vertex_normals};
 
 /// The Phong model of lab 8 in GLSL, `shade(point, normal)` and `face_color(id)`, shared by the
 /// three programs. Its extension names no stage: each program links it into the stage that lights,

@@ -450,6 +450,9 @@ impl Exercise for Vjezba9 {
         // A missing texture is only a warning; the head keeps its material colour.
         let (mut mesh, data) =
             Mesh::load_with_material(ctx.gl_rc(), &path).with_context(loading)?;
+        // A model without normals gets lab 8's (formula 8.1).
+        mesh.set_normal_formula(vjezba8c::vertex_normals)
+            .with_context(loading)?;
         // Normalised into [-1, 1]^3 as in lab 4.
         vjezba4::normalize(&mut mesh).with_context(loading)?;
         let mut diffuse = data.texture(TextureKind::Diffuse).map(Path::to_path_buf);

@@ -3,10 +3,10 @@
 //! Conventions every consumer relies on:
 //! - Post-processing is the template's set: triangulate, join identical vertices, sort by
 //!   primitive type, compute the tangent space. Assimp is **not** asked to generate normals: a
-//!   file without `vn` lines gives a mesh with empty [`MeshData::normals`], and the caller
-//!   computes vertex normals by formula 8.1 of the manual (averaged face normals,
-//!   `geometry::vertex_normals`), which is what lab 8 teaches. For the same reason tangents exist
-//!   only when the file has both normals and uvs.
+//!   file without `vn` lines gives a mesh with empty [`MeshData::normals`], and the lab computes
+//!   vertex normals by formula 8.1 of the manual (averaged face normals, `vjezba8c::vertex_normals`,
+//!   given to a `Mesh` as its `NormalFormula`), which is what lab 8 teaches. For the same reason
+//!   tangents exist only when the file has both normals and uvs.
 //! - UVs are **not** flipped: they keep the OBJ convention, `v` pointing up with the origin at
 //!   the bottom-left of the image. Textures are therefore uploaded with their rows flipped, so
 //!   that texture row 0 is the bottom row of the image file, and `texture(sampler, uv)` needs no
@@ -249,7 +249,7 @@ pub struct MeshData {
     pub name: String,
     /// Vertex positions, all finite.
     pub positions: Vec<Vec3>,
-    /// Normals from the file; empty when it has none (compute them with formula 8.1).
+    /// Normals from the file; empty when it has none (a lab computes them with formula 8.1).
     pub normals: Vec<Vec3>,
     /// First UV channel, OBJ convention (not flipped); empty when none.
     pub uvs: Vec<Vec2>,

@@ -1,6 +1,7 @@
-//! Pure-CPU geometry of labs 4 and 8: bounding boxes, face and vertex normals. (Lab 4's
-//! normalisation and point-and-body tests are in the vjezba4 crate, lab 6's back-face tests in
-//! vjezba6, lab 7's Bezier curves in vjezba7.)
+//! Pure-CPU geometry of the template: bounding boxes, face normals, the triangles of an index
+//! list. (Lab 4's normalisation and point-and-body tests are in the vjezba4 crate, lab 6's
+//! back-face tests in vjezba6, lab 7's Bezier curves in vjezba7, lab 8's vertex normals by formula
+//! 8.1 in vjezba8c.)
 //!
 //! Meshes are passed as plain slices, `positions: &[Vec3]` and `indices: &[u32]` with three indices
 //! per triangle, counter-clockwise seen from outside (the convention of lab 4), so the functions
@@ -10,7 +11,7 @@ mod aabb;
 mod normals;
 
 pub use aabb::Aabb;
-pub use normals::{face_normal, vertex_normals};
+pub use normals::face_normal;
 
 use glam::Vec3;
 

@@ -7,7 +7,7 @@ use glow::HasContext;
 
 use super::material::Material;
 use crate::assets::import::{load_model, ImportError, MaterialData, MeshData, ModelData};
-use crate::geometry::{vertex_normals, Aabb, GeometryError};
+use crate::geometry::{triangles, Aabb, GeometryError};
 use crate::gl::{as_bytes, GlError, GlObject};
 
 /// Floats per interleaved vertex: position 3, normal 3, uv 2, tangent 4 (attribute locations 0, 1,
@@ -41,9 +41,15 @@ pub enum MeshError {
     Gl(#[from] GlError),
 }
 
+/// How a lab computes vertex normals from a mesh's positions and triangle indices (three per
+/// triangle), one normal per position. Lab 8's formula 8.1 is `vjezba8c::vertex_normals`; the
+/// template has none of its own, so a mesh without normals in its file has zero normals until a
+/// lab gives it a formula ([`Mesh::set_normal_formula`]).
+pub type NormalFormula = fn(&[Vec3], &[u32]) -> Result<Vec<Vec3>, GeometryError>;
+
 /// Joins all meshes of a model into one (indices offset), so a whole model can be normalised and
-/// drawn as one body. An attribute that some meshes lack is dropped for normals (they are computed
-/// by formula 8.1 instead) and zero-filled for uvs and tangents.
+/// drawn as one body. An attribute that some meshes lack is dropped for normals (a lab computes
+/// them by formula 8.1 instead) and zero-filled for uvs and tangents.
 pub fn merge_meshes(model: &ModelData) -> MeshData {
     let all_normals = model.meshes.iter().all(|m| !m.normals.is_empty());
     let any_uvs = model.meshes.iter().any(|m| !m.uvs.is_empty());
@@ -132,13 +138,15 @@ pub fn interleave(
 /// A triangle mesh: the CPU arrays and their GPU copy (VAO + interleaved VBO + EBO).
 ///
 /// The CPU arrays are the truth; every change ([`Mesh::apply_transform`],
-/// [`Mesh::use_computed_normals`]) rewrites them and refreshes the GPU copy once.
+/// [`Mesh::set_normal_formula`], [`Mesh::use_computed_normals`]) rewrites them and refreshes the
+/// GPU copy once.
 pub struct Mesh {
     gl: Rc<glow::Context>,
     name: String,
     positions: Vec<Vec3>,
     normals: Vec<Vec3>,
     file_normals: Vec<Vec3>,
+    formula: Option<NormalFormula>,
     computed_normals: bool,
     uvs: Vec<Vec2>,
     tangents: Vec<Vec4>,
@@ -151,7 +159,8 @@ pub struct Mesh {
 }
 
 impl Mesh {
-    /// Uploads a mesh. When the data has no normals, vertex normals are computed by formula 8.1.
+    /// Uploads a mesh. When the data has no normals they are zero until a lab gives the mesh a
+    /// [`NormalFormula`] ([`Mesh::set_normal_formula`], lab 8's formula 8.1).
     pub fn new(gl: &Rc<glow::Context>, data: &MeshData) -> Result<Self, MeshError> {
         let n = data.positions.len();
         let check = |what: &'static str, len: usize| {
@@ -170,9 +179,9 @@ impl Mesh {
         check("uvs", data.uvs.len())?;
         check("tangents", data.tangents.len())?;
         check("bitangents", data.bitangents.len())?;
-        // Validates the indices too.
-        let computed = vertex_normals(&data.positions, &data.indices)?;
-        let computed_normals = data.normals.is_empty();
+        // Only whole triangles of existing vertices are drawn: the check is what is wanted here,
+        // not the triangles themselves.
+        let _ = triangles(&data.positions, &data.indices)?;
         // SAFETY: objects are created on the current context and filled below.
         let (vao, vbo, ebo) = unsafe {
             (
@@ -184,8 +193,8 @@ impl Mesh {
                     .map_err(GlError::creating(GlObject::Buffer))?,
             )
         };
-        let normals = if computed_normals {
-            computed
+        let normals = if data.normals.is_empty() {
+            vec![Vec3::ZERO; n]
         } else {
             data.normals.clone()
         };
@@ -196,7 +205,8 @@ impl Mesh {
             positions: data.positions.clone(),
             normals,
             file_normals: data.normals.clone(),
-            computed_normals,
+            formula: None,
+            computed_normals: false,
             uvs: data.uvs.clone(),
             tangents,
             indices: data.indices.clone(),
@@ -292,6 +302,13 @@ impl Mesh {
                 *n = (normal_matrix * *n).normalize_or_zero();
             }
         }
+        // Computed normals are computed again from the new positions: a formula of normalised
+        // face normals is not linear in them (a non-uniform scale changes their weights).
+        if self.computed_normals {
+            if let Some(normals) = self.computed() {
+                self.normals = normals;
+            }
+        }
         // A mirroring transform (negative determinant) turns every frame's handedness over.
         let flip = if linear.determinant() < 0.0 {
             -1.0
@@ -306,24 +323,65 @@ impl Mesh {
         self.upload_vertices();
     }
 
-    /// Switches between the file's normals and those computed by formula 8.1 (when the file has
-    /// none, the computed ones are always used). Returns whether computed normals are now in use.
+    /// Gives the mesh the lab's formula for vertex normals (lab 8's formula 8.1,
+    /// `vjezba8c::vertex_normals`). A mesh whose file has no normals uses it at once; one that has
+    /// them keeps the file's until [`Mesh::use_computed_normals`] switches.
+    ///
+    /// # Errors
+    /// [`MeshError::Attribute`] when the formula gives a normal count other than the positions',
+    /// [`MeshError::Geometry`] when it fails; the mesh keeps its normals then.
+    pub fn set_normal_formula(&mut self, formula: NormalFormula) -> Result<(), MeshError> {
+        let normals = self.checked(formula)?;
+        self.formula = Some(formula);
+        if self.file_normals.is_empty() {
+            self.normals = normals;
+            self.computed_normals = true;
+            self.upload_vertices();
+        }
+        Ok(())
+    }
+
+    /// Switches between the file's normals and those of the lab's formula
+    /// ([`Mesh::set_normal_formula`]); without a formula nothing changes. When the file has no
+    /// normals the computed ones are always used. Returns whether computed normals are now in use.
     pub fn use_computed_normals(&mut self, computed: bool) -> bool {
         let computed = computed || self.file_normals.is_empty();
         if computed != self.computed_normals {
-            self.normals = if computed {
-                // Indices were validated when the mesh was made.
-                vertex_normals(&self.positions, &self.indices).unwrap_or_default()
+            let normals = if computed {
+                self.computed()
             } else {
-                self.file_normals.clone()
+                Some(self.file_normals.clone())
             };
-            self.computed_normals = computed;
-            self.upload_vertices();
+            if let Some(normals) = normals {
+                self.normals = normals;
+                self.computed_normals = computed;
+                self.upload_vertices();
+            }
         }
         self.computed_normals
     }
 
-    /// Whether the normals in use were computed (formula 8.1) rather than read from the file.
+    /// The normals of the lab's formula for the current positions, when it has one that works.
+    fn computed(&self) -> Option<Vec<Vec3>> {
+        let formula = self.formula?;
+        self.checked(formula).ok()
+    }
+
+    fn checked(&self, formula: NormalFormula) -> Result<Vec<Vec3>, MeshError> {
+        let normals = formula(&self.positions, &self.indices)?;
+        if normals.len() != self.positions.len() {
+            return Err(MeshError::Attribute {
+                name: self.name.clone(),
+                what: "the normal formula's result",
+                found: normals.len(),
+                expected: self.positions.len(),
+            });
+        }
+        Ok(normals)
+    }
+
+    /// Whether the normals in use were computed by the lab's formula (8.1) rather than read from the
+    /// file (or left zero, without a formula).
     pub fn computed_normals(&self) -> bool {
         self.computed_normals
     }

@@ -14,7 +14,9 @@ mod transform;
 pub use camera::{Camera, FpsControls, Steer};
 pub use lines::Lines;
 pub use material::{Light, LightUniforms, Material};
-pub use mesh::{interleave, merge_meshes, tangent_frames, Mesh, MeshError, FLOATS_PER_VERTEX};
+pub use mesh::{
+    interleave, merge_meshes, tangent_frames, Mesh, MeshError, NormalFormula, FLOATS_PER_VERTEX,
+};
 pub use renderer::{DrawStats, MeshId, Object, Renderer};
 pub use shadow_map::*;
 pub use transform::Transform;
