@@ -109,20 +109,21 @@ vec3 spot_light(int i, float lit, vec3 n, vec3 v, vec3 kd)
 
 void main()
 {
-    // The texture replaces Kd (lab 9) and is the surface colour the ambient term reflects too.
+    // The texture replaces Kd, as in lab 9 (9.1), and only Kd: the ambient term is Ia * ka (8.2),
+    // all that a shadowed fragment keeps (10.2).
     // BEGIN SOLUTION
-    // task: the surface colour from the body's diffuse texture at its UVs, as in lab 9 (9.1), else Kd
-    // starter: vec3 colour = u_material.diffuse;
-    vec3 colour = u_textured ? texture(u_diffuse_map, v_uv).rgb : u_material.diffuse;
+    // task: the diffuse colour kd from the body's diffuse texture at its UVs instead of Kd, as in lab 9 (9.1)
+    // starter: vec3 kd = u_material.diffuse;
+    vec3 kd = u_textured ? texture(u_diffuse_map, v_uv).rgb : u_material.diffuse;
     // END SOLUTION
     vec3 n = normalize(v_normal);
     vec3 v = normalize(u_eye - v_world);
-    vec3 result = u_ambient * u_material.ambient * colour;
-    if (u_spot_count > 0) result += spot_light(0, lit_fraction(u_shadow_map0, v_light_clip[0]), n, v, colour);
+    vec3 result = u_ambient * u_material.ambient;
+    if (u_spot_count > 0) result += spot_light(0, lit_fraction(u_shadow_map0, v_light_clip[0]), n, v, kd);
     // BEGIN SOLUTION
     // task: three spotlights in the primary colours whose light overlaps, each tested against its own shadow map, their terms added (10.2, extra task: 3 reflectors, 1.0 point)
-    if (u_spot_count > 1) result += spot_light(1, lit_fraction(u_shadow_map1, v_light_clip[1]), n, v, colour);
-    if (u_spot_count > 2) result += spot_light(2, lit_fraction(u_shadow_map2, v_light_clip[2]), n, v, colour);
+    if (u_spot_count > 1) result += spot_light(1, lit_fraction(u_shadow_map1, v_light_clip[1]), n, v, kd);
+    if (u_spot_count > 2) result += spot_light(2, lit_fraction(u_shadow_map2, v_light_clip[2]), n, v, kd);
     // END SOLUTION
     frag_color = vec4(result, 1.0);
 }

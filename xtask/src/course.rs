@@ -1041,6 +1041,14 @@ pub const LABS: &[Lab] = &[
                 "one spotlight",
                 &[
                     "outside_the_cone_is_ambient_only",
+                    "each_body_shows_its_texel_lit_as_the_phong_model_says",
+                ],
+            ),
+            required(
+                "more than ten objects, each with its texture (10.2, as lab 9 maps them)",
+                &[
+                    "more_than_ten_bodies_each_with_the_texture_its_mtl_names",
+                    "each_body_shows_its_texel_lit_as_the_phong_model_says",
                 ],
             ),
             extra(

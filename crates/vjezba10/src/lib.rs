@@ -27,8 +27,9 @@ pub const DEFAULT_RESOLUTION: u32 = 1024;
 /// The clear colour: the dark of a theatre.
 pub const CLEAR: [f32; 3] = [0.02, 0.02, 0.03];
 /// The scene's ambient intensity Ia (one for the scene, so coloured spotlights do not tint the
-/// shadows); ambient = Ia * ka * texture. White at full intensity: the chapter's model keeps
-/// intensities in [0, 1], and the materials' own ka (0.1) make the shadows dark, as in a theatre.
+/// shadows); ambient = Ia * ka, the texture replacing only kd (lab 9). White at full intensity:
+/// the chapter's model keeps intensities in [0, 1], and the materials' own ka (0.1) make the
+/// shadows dark, as in a theatre.
 pub const AMBIENT: Vec3 = Vec3::splat(1.0);
 /// Texture unit of the diffuse map; shadow map `i` uses unit `SHADOW_UNIT + i`.
 const DIFFUSE_UNIT: u32 = 0;

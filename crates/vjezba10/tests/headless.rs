@@ -1,13 +1,17 @@
-//! vjezba10 on an offscreen context: shadows where the CPU says they fall, ambient only outside the
-//! cone, coloured lights that mix, the keys (each flips its switch, the arrows and +/- move every
-//! light), and a golden image.
+//! vjezba10 on an offscreen context: more than ten bodies, each with its texture; the lit term
+//! against the Phong model computed here; shadows where the CPU says they fall, ambient only outside
+//! the cone, coloured lights that mix, the keys (each flips its switch, the arrows and +/- move
+//! every light), and a golden image.
 
 mod common;
 
-use common::{ambient_only, pixel_of};
+use common::{ambient_only, pixel_of, pixel_ray, World};
+use irg_core::gl::Texture;
 use irg_core::glam::Vec3;
-use irg_core::testing::{self, assert_golden, near, TestRun, Tolerance};
-use vjezba10::Vjezba10;
+use irg_core::glow::{self, HasContext};
+use irg_core::scene::Camera;
+use irg_core::testing::{self, assert_golden, near, rgb8, TestRun, Tolerance};
+use vjezba10::{Vjezba10, AMBIENT};
 
 const SIZE: (u32, u32) = (320, 180);
 /// Enough for the test's shadows, cheap on llvmpipe.
@@ -28,6 +32,219 @@ fn start(script: &str) -> Option<TestRun<Vjezba10>> {
     run.exercise_mut().resolution = TEST_RESOLUTION;
     run.script(script);
     Some(run)
+}
+
+/// The model file each body of the scene is placed from (the scene's layout, written out here).
+fn model_of(name: &str) -> &'static str {
+    match name {
+        "floor" => "scene/floor.obj",
+        "cube" | "column" => "scene/cube_uv.obj",
+        "sphere" => "scene/sphere.obj",
+        "torus" => "scene/torus.obj",
+        "frame" => "scene/frame.obj",
+        "head" => "glava/glava.obj",
+        other => panic!("a body the test does not know: {other}"),
+    }
+}
+
+/// The line of a `.mtl` or `.obj` file that starts with `key`, without it.
+fn line_after<'a>(text: &'a str, key: &str) -> Option<&'a str> {
+    text.lines()
+        .find_map(|l| l.trim().strip_prefix(key))
+        .map(str::trim)
+}
+
+/// Lab 10.2: "više od 10 objekata s teksturama". The scene has more than ten bodies, every one
+/// textured, and each body's texture holds the image its model's `.mtl` names in `map_Kd` (the
+/// files read here as text and PNG, without assimp, against the texture's level 0 read back from
+/// GL, its rows bottom-up as GL stores them).
+#[test]
+fn more_than_ten_bodies_each_with_the_texture_its_mtl_names() {
+    let Some(run) = start("") else { return };
+    let ex = run.exercise();
+    let textured = ex
+        .scene
+        .bodies
+        .iter()
+        .filter(|b| b.texture.is_some())
+        .count();
+    assert!(
+        textured > 10 && textured == ex.scene.bodies.len(),
+        "{textured} of {} bodies textured",
+        ex.scene.bodies.len()
+    );
+    let gl = run.ctx().gl();
+    let mut files = std::collections::BTreeSet::new();
+    for body in &ex.scene.bodies {
+        let obj = run
+            .ctx()
+            .assets()
+            .resource(model_of(body.name))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let dir = obj.parent().expect("a model lies in a folder");
+        let read = |p: &std::path::Path| {
+            std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+        };
+        let mtl = dir.join(line_after(&read(&obj), "mtllib").expect("an mtllib line"));
+        let mtl = read(&mtl);
+        let map = line_after(&mtl, "map_Kd").expect("a map_Kd line");
+        let path = dir.join(map.replace("\\\\", "/").replace('\\', "/"));
+        let mut want = image::open(&path)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+            .to_rgba8();
+        image::imageops::flip_vertical_in_place(&mut want);
+        let texture = &ex.scene.textures[body.texture.expect("textured")];
+        assert_eq!(texture.size(), want.dimensions(), "{}", body.name);
+        let mut got = vec![0u8; want.as_raw().len()];
+        // SAFETY: reads level 0 of a 2D texture of this size as RGBA bytes into a buffer of
+        // exactly that size (rows of 4-byte pixels need no pack alignment).
+        unsafe {
+            gl.bind_texture(glow::TEXTURE_2D, Some(texture.raw()));
+            gl.get_tex_image(
+                glow::TEXTURE_2D,
+                0,
+                glow::RGBA,
+                glow::UNSIGNED_BYTE,
+                glow::PixelPackData::Slice(Some(&mut got)),
+            );
+            gl.bind_texture(glow::TEXTURE_2D, None);
+        }
+        assert!(
+            got == *want.as_raw(),
+            "{}: its texture is not {}",
+            body.name,
+            path.display()
+        );
+        files.insert(path);
+    }
+    assert!(
+        files.len() >= 4,
+        "the bodies share too few images: {files:?}"
+    );
+    assert_eq!(run.gl_errors(), 0);
+}
+
+/// Lab 10.2's lighting against the Phong model computed here. Shadows off and each body given a
+/// one-colour texture of its own (so the texel is known exactly, and a body drawn with another's
+/// texture shows): a fragment inside the spotlight's cone is
+/// Ia·ka + Id·texel·max(0, n·l) + Is·ks·max(0, r·v)^n, one outside it Ia·ka alone, whatever its
+/// texture (the texture replaces only kd). The ray through each sampled pixel, cast here at the
+/// scene's triangles, says which body it shows, where, and with which interpolated normal.
+#[test]
+fn each_body_shows_its_texel_lit_as_the_phong_model_says() {
+    let size = SIZE;
+    let Some(mut run) = start("") else { return };
+    let gl = run.ctx().gl_rc().clone();
+    let bodies = run.exercise().scene.bodies.len();
+    let colours: Vec<[u8; 4]> = (0..bodies)
+        .map(|i| {
+            let i = i as u32;
+            [
+                (70 + 47 * i % 170) as u8,
+                (230 - 29 * i % 150) as u8,
+                (90 + 83 * i % 160) as u8,
+                255,
+            ]
+        })
+        .collect();
+    let ex = run.exercise_mut();
+    ex.shadows = false;
+    for (i, rgba) in colours.iter().enumerate() {
+        let solid = Texture::solid(&gl, *rgba).expect("a 1x1 texture");
+        ex.scene.textures.push(solid);
+        ex.scene.bodies[i].texture = Some(ex.scene.textures.len() - 1);
+    }
+    // Per body: samples compared and matched; and how many were inside the cone, outside it, and
+    // had a visible highlight. Two views: the program's own, which sees every body, and one from
+    // where the floor mirrors the light at (0.5, 0, 3.5), inside the cone, so a highlight shows.
+    let mut per_body = vec![(0usize, 0usize); bodies];
+    let (mut inside, mut outside, mut highlights) = (0, 0, 0);
+    let mut misses = Vec::new();
+    let start_camera = run.exercise().camera;
+    let mirror = Camera::looking_at(Vec3::new(-2.5, 8.4, 2.9), Vec3::new(0.5, 0.0, 3.5), Vec3::Y);
+    for camera in [start_camera, mirror] {
+        run.exercise_mut().camera = camera;
+        run.script("");
+        let ex = run.exercise();
+        let world = World::of(ex);
+        let spot = ex.white[0];
+        let (axis, cos_cutoff) = (spot.view.direction.normalize(), spot.view.cutoff.cos());
+        let eye = ex.camera.transform.position;
+        let hit_at = |x: u32, y: u32| {
+            let (o, d) = pixel_ray(ex, (x, y), size);
+            world.first_hit(o, d)
+        };
+        for y in (2..size.1 - 2).step_by(6) {
+            for x in (2..size.0 - 2).step_by(6) {
+                let Some(hit) = hit_at(x, y) else { continue };
+                // Away from silhouettes, where the pixel's centre may show the other body.
+                let same = |p: Option<common::WorldHit>| p.map(|h| h.body) == Some(hit.body);
+                if !same(hit_at(x - 1, y - 1)) || !same(hit_at(x + 1, y + 1)) {
+                    continue;
+                }
+                let p = hit.point;
+                let cone = (p - spot.view.position).normalize().dot(axis);
+                if (cone - cos_cutoff).abs() < 0.01 {
+                    continue;
+                }
+                let material = ex.scene.bodies[hit.body].material;
+                let texel = Vec3::new(
+                    f32::from(colours[hit.body][0]),
+                    f32::from(colours[hit.body][1]),
+                    f32::from(colours[hit.body][2]),
+                ) / 255.0;
+                let mut c = AMBIENT * material.ambient;
+                if cone > cos_cutoff {
+                    inside += 1;
+                    let (n, l, v) = (
+                        hit.normal,
+                        (spot.view.position - p).normalize(),
+                        (eye - p).normalize(),
+                    );
+                    let nl = n.dot(l).max(0.0);
+                    c += spot.diffuse * texel * nl;
+                    if nl > 0.0 {
+                        let r = 2.0 * n.dot(l) * n - l;
+                        let s = r.dot(v).max(0.0).powf(material.shininess);
+                        c += spot.specular * material.specular * s;
+                        highlights += usize::from(material.specular.x * s > 0.05);
+                    }
+                } else {
+                    outside += 1;
+                }
+                let (want, got) = (rgb8(c.to_array()), run.pixel(x, y));
+                per_body[hit.body].0 += 1;
+                if near(got, want, 3) {
+                    per_body[hit.body].1 += 1;
+                } else {
+                    misses.push((ex.scene.bodies[hit.body].name, x, y, got, want));
+                }
+            }
+        }
+    }
+    let ex = run.exercise();
+    eprintln!(
+        "samples per body (compared, matched) {per_body:?}; inside the cone {inside}, outside \
+         {outside}, with a highlight {highlights}"
+    );
+    let seen = per_body.iter().filter(|(n, _)| *n >= 4).count();
+    assert!(seen > 10, "too few bodies sampled: {per_body:?}");
+    for (i, &(n, ok)) in per_body.iter().enumerate() {
+        assert!(
+            ok * 10 >= n * 9,
+            "{}: {ok} of {n} samples match; misses {misses:?}",
+            ex.scene.bodies[i].name
+        );
+    }
+    let (n, ok) = per_body
+        .iter()
+        .fold((0, 0), |(n, ok), &(a, b)| (n + a, ok + b));
+    assert!(ok * 100 >= n * 97, "{ok} of {n} match; misses {misses:?}");
+    assert!(
+        inside > 50 && outside > 50 && highlights > 3,
+        "inside the cone {inside}, outside {outside}, highlights {highlights}"
+    );
+    assert_eq!(run.gl_errors(), 0);
 }
 
 #[test]
