@@ -45,9 +45,11 @@ const TEACHER_ONLY: &[&str] = &[
     "docs/",
     "tests/tests/tidy.rs",
     "xtask/src/grade/",
+    "xtask/src/grade_check/",
     "xtask/src/starter.rs",
+    "xtask/src/starter_readme.rs",
+    "xtask/src/classroom.rs",
     "xtask/src/starter_check.rs",
-    "xtask/src/course.rs",
     "xtask/src/gallery.rs",
     "xtask/src/scenario.rs",
 ];
@@ -201,6 +203,13 @@ fn strip(file: &str, text: &str, lab: &str, regions: &[Region]) -> Result<String
     Ok(out)
 }
 
+/// Whether the solution's `file` holds a task for the student (a solution region). A lab's file
+/// without one is the course's alone: the grader compiles its own copy of it whatever a hand-in's
+/// says (the lab 8 checks and the lab 5 square check are such files).
+pub fn has_regions(file: &str, text: &str) -> Result<bool> {
+    Ok(!regions(file, text)?.is_empty())
+}
+
 /// The solution `text` of `file` with only the regions whose task line contains `task` replaced
 /// by their starter: a submission that left that one task undone (the grader's check uses it).
 pub fn strip_task(file: &str, text: &str, lab: &str, task: &str) -> Result<String> {
@@ -308,41 +317,15 @@ fn teacher_only(path: &str) -> bool {
         .any(|t| path == *t || (t.ends_with('/') && path.starts_with(t)))
 }
 
-/// Options of `cargo xtask starter`.
-struct Options {
+/// Arguments of `cargo xtask starter`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The new (empty) folder to write the starter into.
     out: PathBuf,
-    labs: Vec<&'static Lab>,
-}
-
-fn parse_args(args: &[String]) -> Result<Options> {
-    let mut out = None;
-    let mut labs: Option<Vec<&'static Lab>> = None;
-    let mut args = args.iter();
-    while let Some(arg) = args.next() {
-        match arg.as_str() {
-            "--labs" => {
-                let list = args
-                    .next()
-                    .context("--labs needs a list, e.g. vjezba1,vjezba2")?;
-                let mut chosen = Vec::new();
-                for name in list.split(',').filter(|n| !n.is_empty()) {
-                    let Some(lab) = course::LABS.iter().find(|l| l.name == name) else {
-                        let known: Vec<&str> = course::LABS.iter().map(|l| l.name).collect();
-                        bail!("`{name}` is not a lab (known: {})", known.join(", "));
-                    };
-                    chosen.push(lab);
-                }
-                labs = Some(chosen);
-            }
-            flag if flag.starts_with('-') => bail!("unknown option `{flag}`"),
-            path if out.is_none() => out = Some(PathBuf::from(path)),
-            extra => bail!("one output folder only (also got `{extra}`)"),
-        }
-    }
-    Ok(Options {
-        out: out.context("usage: cargo xtask starter OUT [--labs vjezba1,vjezba2]")?,
-        labs: labs.unwrap_or_else(|| course::LABS.iter().collect()),
-    })
+    /// Only these labs get their solution regions stripped (default: every lab), e.g.
+    /// `--labs vjezba1,vjezba2`; the others ship solved.
+    #[arg(long, value_delimiter = ',', value_parser = course::lab)]
+    labs: Option<Vec<&'static Lab>>,
 }
 
 /// A TODO line of the generated starter, for the student README.
@@ -352,9 +335,13 @@ struct Todo {
     task: String,
 }
 
-pub fn run(root: &Path, args: &[String]) -> Result<()> {
-    let options = parse_args(args)?;
-    let out = &options.out;
+pub fn run(root: &Path, args: &Args) -> Result<()> {
+    let all: Vec<&'static Lab> = course::LABS.iter().collect();
+    generate(root, &args.out, args.labs.as_deref().unwrap_or(&all))
+}
+
+/// Writes the starter into the new folder `out`, with the solution regions of `labs` stripped.
+pub fn generate(root: &Path, out: &Path, labs: &[&'static Lab]) -> Result<()> {
     if out.exists()
         && std::fs::read_dir(out)
             .with_context(|| format!("reading {}", out.display()))?
@@ -363,7 +350,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     {
         bail!("{} is not empty; give a new folder", out.display());
     }
-    let stripped_labs: Vec<&str> = options.labs.iter().map(|l| l.name).collect();
+    let stripped_labs: Vec<&str> = labs.iter().map(|l| l.name).collect();
 
     // Read and check everything before writing anything, so an error leaves no half-made starter.
     let mut outputs: BTreeMap<String, Vec<u8>> = BTreeMap::new();
@@ -467,15 +454,24 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
         }
     }
 
-    let student_readme = course::student_readme(&teacher_readme, &stripped_labs, |lab| {
-        todos
-            .iter()
-            .filter(|t| lab_of(&t.path).is_some_and(|l| l.name == lab))
-            .map(|t| (format!("{}:{}", t.path, t.line), t.task.clone()))
-            .collect()
-    });
+    let student_readme =
+        crate::starter_readme::student_readme(&teacher_readme, &stripped_labs, |lab| {
+            todos
+                .iter()
+                .filter(|t| lab_of(&t.path).is_some_and(|l| l.name == lab))
+                .map(|t| (format!("{}:{}", t.path, t.line), t.task.clone()))
+                .collect()
+        });
     std::fs::write(out.join("README.md"), student_readme)
         .with_context(|| format!("writing {}", out.join("README.md").display()))?;
+    let packages = crate::classroom::debian_packages(&teacher_readme)
+        .context("README.md has no `- **Debian/Ubuntu**: `sudo apt-get install ...`` line")?;
+    let workflow = out.join(crate::classroom::PATH);
+    if let Some(dir) = workflow.parent() {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    std::fs::write(&workflow, crate::classroom::workflow(labs, &packages))
+        .with_context(|| format!("writing {}", workflow.display()))?;
 
     println!(
         "starter: {} files into {}; {} regions in {} files replaced ({} labs stripped)",
