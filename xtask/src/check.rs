@@ -617,6 +617,54 @@ mod tests {
         );
     }
 
+    /// The table's words for where each task is written name regions that exist, and every region
+    /// of a lab is some task's of that lab (else `check` could not say where to write it).
+    #[test]
+    fn every_region_is_a_tasks_and_every_task_names_its_regions() {
+        let root = crate::cargo::root();
+        let regions_of = |lab: &Lab| -> Vec<String> {
+            let mut files = Vec::new();
+            collect_files(&root.join("crates").join(lab.name), &mut files);
+            collect_files(&root.join("shaders").join(lab.name), &mut files);
+            files
+                .iter()
+                .filter_map(|f| std::fs::read_to_string(f).ok())
+                .flat_map(|text| {
+                    text.lines()
+                        .filter_map(|l| l.trim().strip_prefix("// task:").map(str::to_string))
+                        .collect::<Vec<_>>()
+                })
+                .collect()
+        };
+        let all: Vec<String> = LABS.iter().flat_map(|l| regions_of(l)).collect();
+        for lab in LABS {
+            for task in lab.tasks {
+                assert!(
+                    !task.todos.is_empty(),
+                    "{}: \"{}\" says nowhere",
+                    lab.name,
+                    task.what
+                );
+                for words in task.todos {
+                    assert!(
+                        all.iter().any(|r| r.contains(words)),
+                        "{}: \"{words}\" names no region",
+                        lab.name
+                    );
+                }
+            }
+            for region in regions_of(lab) {
+                assert!(
+                    lab.tasks
+                        .iter()
+                        .any(|t| t.todos.iter().any(|w| region.contains(w))),
+                    "{}: no task of the table names the region \"{region}\"",
+                    lab.name
+                );
+            }
+        }
+    }
+
     #[test]
     fn the_folder_says_which_lab() {
         let root = Path::new("/w");

@@ -185,14 +185,16 @@ pub const LABS: &[Lab] = &[
                     "solve::tests::manual_linear_system_by_inverse",
                     "tests::the_manual_system_has_solution_1_2_3",
                 ],
-            ),
+            )
+            .at(&["solve system 14", "when is the 3x3 matrix singular"]),
             required(
                 "barycentric coordinates of T",
                 &[
                     "solve::tests::manual_barycentric_task",
                     "tests::the_manual_point_has_coordinates_9_minus2_minus1",
                 ],
-            ),
+            )
+            .at(&["barycentric coordinates of T by system 8"]),
         ],
         extras_max_tenths: None,
         scenarios: &[],
@@ -211,14 +213,15 @@ pub const LABS: &[Lab] = &[
                     "key_t_tiles_the_default_window_with_no_empty_place",
                     "key_t_tiles_show_the_panels",
                 ],
-            ),
+            )
+            .at(&["tile the window"]),
         ],
         extras_max_tenths: None,
         scenarios: &[
             Scenario {
                 name: "main",
-                shows: "Key T at 640x240: lab 5's square viewports, the five panels in the one row \
-                        that makes them largest (figure 5.1).",
+                shows: "Key T at 640x240: the five panels tile the window, every viewport of one \
+                        aspect ratio, here in one row of five (figure 5.1).",
                 args: &["--size", "640x240", "--input", "key t"],
             },
             Scenario {
@@ -338,7 +341,8 @@ pub const LABS: &[Lab] = &[
                     "a_concave_vertex_gets_a_warning_and_is_refused_unless_allowed",
                     "polygon::tests::adding_vertices_one_by_one",
                 ],
-            ),
+            )
+            .at(&["add the clicked vertex", "while defining, draw every edge", "whether a polygon is convex", "whether adding a vertex keeps the polygon convex", "the vertex order from the sign"]),
             required(
                 "the convex fill after the right button",
                 &[
@@ -346,14 +350,16 @@ pub const LABS: &[Lab] = &[
                     "polygon::tests::fill_rows_of_the_worked_case",
                     "right_click_fills_then_tests_points_red_and_green",
                 ],
-            ),
+            )
+            .at(&["the convex scanline fill", "the first right click fills"]),
             required(
                 "points classified red outside, green inside or on the edge (book, 4.2.3)",
                 &[
                     "polygon::tests::point_classification_for_both_orders",
                     "right_click_fills_then_tests_points_red_and_green",
                 ],
-            ),
+            )
+            .at(&["the equation a x + b y + c = 0", "the point-polygon test", "the first right click fills"]),
             extra(
                 2,
                 "print the interior angle of the last three vertices",
@@ -361,7 +367,8 @@ pub const LABS: &[Lab] = &[
                     "polygon::tests::interior_angles",
                     "key_u_prints_the_interior_angle_of_the_last_three_vertices",
                 ],
-            ),
+            )
+            .at(&["the interior angle"]),
             extra(
                 3,
                 "colour the interior by the distance to the nearest vertex",
@@ -369,7 +376,8 @@ pub const LABS: &[Lab] = &[
                     "polygon::tests::distances_to_the_nearest_vertex",
                     "key_v_colours_the_interior_by_the_distance_to_the_nearest_vertex",
                 ],
-            ),
+            )
+            .at(&["nearest vertex"]),
             extra(
                 5,
                 "colour the whole raster by the distance to the nearest edge",
@@ -377,7 +385,8 @@ pub const LABS: &[Lab] = &[
                     "polygon::tests::distances_to_the_nearest_edge",
                     "key_e_colours_every_fragment_by_the_distance_to_the_nearest_edge",
                 ],
-            ),
+            )
+            .at(&["nearest edge"]),
         ],
         extras_max_tenths: Some(5),
         scenarios: &[
@@ -440,7 +449,8 @@ pub const LABS: &[Lab] = &[
                     "buffers_hold_one_vertex_per_click_and_exactly_the_expected_indices",
                     "drawing::tests::every_click_after_the_second_closes_a_triangle",
                 ],
-            ),
+            )
+            .at(&["the index list: from the third click", "the VAO of the clicked triangles", "send the drawing to the GPU", "the draw call of the triangles"]),
             required(
                 "the current colour in a corner square, changed with r/g/b and +/-",
                 &[
@@ -448,7 +458,8 @@ pub const LABS: &[Lab] = &[
                     "the_square_is_drawn_with_draw_arrays_triangles_and_a_uniform_colour",
                     "picker::tests::plus_and_minus_change_the_selected_component_within_0_1",
                 ],
-            ),
+            )
+            .at(&["the colour square's vertices", "the draw call of the colour square", "change the current colour", "colour the fragment with the current colour"]),
             extra(
                 3,
                 "thick black lines through the points with GL_LINE_STRIP",
@@ -456,21 +467,24 @@ pub const LABS: &[Lab] = &[
                     "thick_black_lines_join_the_points_in_order",
                     "thick_lines_are_line_width_pixels_wide",
                 ],
-            ),
+            )
+            .at(&["the lines through the clicks in order", "thick lines"]),
             extra(
                 5,
                 "a rubber-band triangle to the cursor, updated with glBufferSubData",
                 &[
                     "rubber_band_follows_the_pointer_with_buffer_sub_data",
                 ],
-            ),
+            )
+            .at(&["rubber-band", "rewrite only the pointer's vertex"]),
             extra(
                 3,
                 "GL_TRIANGLE_STRIP with glDrawElements and with glDrawArrays",
                 &[
                     "strip_modes_draw_the_same_triangles",
                 ],
-            ),
+            )
+            .at(&["GL_TRIANGLE_STRIP"]),
             extra(
                 5,
                 "colours animated by time in the vertex shader and by gl_FragCoord",
@@ -478,7 +492,8 @@ pub const LABS: &[Lab] = &[
                     "key_t_cycles_vertex_colours_by_the_time",
                     "key_f_colours_by_the_window_position",
                 ],
-            ),
+            )
+            .at(&["u_time", "gl_FragCoord"]),
         ],
         extras_max_tenths: Some(10),
         scenarios: &[
@@ -548,7 +563,8 @@ pub const LABS: &[Lab] = &[
                     "wireframe_lies_in_the_projected_square_and_spans_it",
                     "keys_m_and_shift_m_show_each_model_normalised",
                 ],
-            ),
+            )
+            .at(&["normalisation:", "draw the body as a wireframe"]),
             required(
                 "points classified against the body with the planes of its faces",
                 &[
@@ -556,7 +572,8 @@ pub const LABS: &[Lab] = &[
                     "body::tests::cube_points_inside_surface_outside",
                     "plane::tests::all_three_points_satisfy_the_equation",
                 ],
-            ),
+            )
+            .at(&["the point and the convex body", "the plane of a triangle", "the test value ax + by + cz + d", "ray casting: count the crossings", "one ray against one triangle"]),
         ],
         extras_max_tenths: None,
         scenarios: &[
@@ -591,6 +608,7 @@ pub const LABS: &[Lab] = &[
                     "objects_of_one_mesh_and_shader_bind_the_vao_once_per_frame",
                 ],
             )
+            .at(&["bring in the model, view and projection", "move, turn and scale the second instance", "the view matrix of the camera with glam's lookAt", "the perspective projection with glam"])
             .section("5.2.1"),
             required(
                 "the mouse and w/s/a/d/e/q move the camera (5.2.3)",
@@ -599,6 +617,7 @@ pub const LABS: &[Lab] = &[
                     "keys_move_and_the_mouse_turns_frame_rate_independently",
                 ],
             )
+            .at(&["the mouse turns the steered transform", "the held keys w/s/a/d/e/q"])
             .section("5.2.3"),
             extra(
                 3,
@@ -606,14 +625,16 @@ pub const LABS: &[Lab] = &[
                 &[
                     "key_x_draws_the_global_axes_in_their_colours",
                 ],
-            ),
+            )
+            .at(&["the axes of the global coordinate system"]),
             extra(
                 5,
                 "the local axes of every object",
                 &[
                     "key_l_draws_each_objects_local_axes",
                 ],
-            ),
+            )
+            .at(&["the local axes of every object"]),
             extra(
                 5,
                 "steer any object instead of the camera",
@@ -621,7 +642,8 @@ pub const LABS: &[Lab] = &[
                     "key_1_steers_object_1_and_key_0_the_camera",
                     "objects_can_be_steered_and_the_camera_reset",
                 ],
-            ),
+            )
+            .at(&["steer the selected object"]),
         ],
         extras_max_tenths: None,
         scenarios: &[
@@ -685,21 +707,24 @@ pub const LABS: &[Lab] = &[
                     "own_matrices_equal_glams",
                     "each_own_matrix_is_its_own_uniform",
                 ],
-            ),
+            )
+            .at(&["translate3D", "scale3D", "rotate3D", "u_drop_z"]),
             required(
                 "the view matrix by your own look_at (5.2.2)",
                 &[
                     "view_matrix_matches_the_lab5_table",
                     "look_at_equals_glam",
                 ],
-            ),
+            )
+            .at(&["lookAtMatrix"]),
             required(
                 "the projection by your own frustum (5.2.2, second step)",
                 &[
                     "projection_matches_the_lab5_table",
                     "symmetric_frustum_equals_glam_perspective",
                 ],
-            ),
+            )
+            .at(&["frustum, the perspective projection"]),
         ],
         extras_max_tenths: None,
         scenarios: &[
@@ -730,14 +755,16 @@ pub const LABS: &[Lab] = &[
                     "culling::tests::cube_seen_from_a_corner",
                     "golden_images",
                 ],
-            ),
+            )
+            .at(&["give the scene-space geometry shader the eye", "algorithm 1 or 2"]),
             required(
                 "back faces removed in projection space in a geometry shader (6.3)",
                 &[
                     "gpu_front_faces_equal_the_cpus_for_both_algorithms",
                     "culling_is_right_for_faces_crossing_the_eye_plane_or_behind_the_eye",
                 ],
-            ),
+            )
+            .at(&["algorithm 3"]),
         ],
         extras_max_tenths: None,
         scenarios: &[
@@ -769,20 +796,23 @@ pub const LABS: &[Lab] = &[
                     "scripted_points_draw_polygon_and_both_curves",
                     "curves_are_drawn_where_the_cpu_projects_them",
                 ],
-            ),
+            )
+            .at(&["Curve, like Mesh", "the Bernstein polynomials", "the point p(t)", "n points of the curve at uniform t"]),
             required(
                 "the interpolating curve through the last four points (7.17)",
                 &[
                     "bezier::tests::interpolating_cubic_passes_through_its_points",
                     "scripted_points_draw_polygon_and_both_curves",
                 ],
-            ),
+            )
+            .at(&["the control polygon R = B^-1 P of the cubic"]),
             required(
                 "the camera flies along the interpolating curve (space)",
                 &[
                     "flight_follows_the_curve_at_constant_speed",
                 ],
-            ),
+            )
+            .at(&["Space: the eye moves in time"]),
             extra(
                 5,
                 "the camera looks along the curve's tangent",
@@ -790,14 +820,16 @@ pub const LABS: &[Lab] = &[
                     "bezier::tests::tangent_matches_finite_differences_and_end_edges",
                     "flight_looks_along_the_tangent_or_slerps_the_stored_orientations",
                 ],
-            ),
+            )
+            .at(&["the tangent p'(t)", "the eye looks along the curve's tangent"]),
             extra(
                 5,
                 "the camera's orientation interpolated with SLERP",
                 &[
                     "slerp_interpolates_the_stored_orientations_piece_by_piece",
                 ],
-            ),
+            )
+            .at(&["SLERP"]),
             extra(
                 10,
                 "the Bezier curve made in a geometry shader",
@@ -805,7 +837,8 @@ pub const LABS: &[Lab] = &[
                     "geometry_shader_draws_the_same_cubics",
                     "geometry_shader_draws_as_many_points_as_its_primitive_holds",
                 ],
-            ),
+            )
+            .at(&["the geometry shader builds the curves", "u_samples points at uniform t"]),
             extra(
                 10,
                 "an interpolating curve through any number of points",
@@ -813,14 +846,15 @@ pub const LABS: &[Lab] = &[
                     "bezier::tests::n_point_curve_passes_through_every_point",
                     "n_point_curve_passes_through_every_point",
                 ],
-            ),
+            )
+            .at(&["the control polygon of the curve through all n points"]),
         ],
         extras_max_tenths: None,
         scenarios: &[
             Scenario {
                 name: "main",
                 shows: "Four control points from camera positions: the control polygon (black), \
-                        the Bezier curve (purple) and the interpolating cubic (cyan).",
+                        the Bezier curve (purple) and the interpolating cubic (blue).",
                 args: &["--size", "640x480", "--input", v7_points!()],
             },
             Scenario {
@@ -891,13 +925,15 @@ pub const LABS: &[Lab] = &[
                     "geometry_shader_equals_the_cpu_model_at_each_triangles_centre",
                     "one_colour_per_triangle",
                 ],
-            ),
+            )
+            .at(&["constant shading: the normal of the triangle's plane"]),
             required(
                 "the z-buffer",
                 &[
                     "key_z_nearest_quad_with_the_z_buffer_last_drawn_without",
                 ],
-            ),
+            )
+            .at(&["the z-buffer: the depth test"]),
         ],
         extras_max_tenths: None,
         scenarios: &[
@@ -921,13 +957,15 @@ pub const LABS: &[Lab] = &[
                     "vertex_shader_equals_the_cpu_model_interpolated",
                     "gouraud_colours_vary_inside_triangles",
                 ],
-            ),
+            )
+            .at(&["Gouraud shading"]),
             required(
                 "the z-buffer",
                 &[
                     "key_z_nearest_quad_with_the_z_buffer_last_drawn_without",
                 ],
-            ),
+            )
+            .at(&["the z-buffer: the depth test"]),
         ],
         extras_max_tenths: None,
         scenarios: &[
@@ -952,14 +990,16 @@ pub const LABS: &[Lab] = &[
                     "back_lit_surface_gets_only_ambient_light",
                     "phong_shading_varies_inside_triangles",
                 ],
-            ),
+            )
+            .at(&["Phong shading: the vertex normal", "the Phong model per light and colour channel"]),
             required(
                 "the z-buffer",
                 &[
                     "key_z_nearest_quad_with_the_z_buffer_last_drawn_without",
                     "z_buffer_off_shows_the_chapters_errors",
                 ],
-            ),
+            )
+            .at(&["the z-buffer: the depth test"]),
             required(
                 "vertex normals by formula 8.1 for a model without them (8.2)",
                 &[
@@ -968,7 +1008,8 @@ pub const LABS: &[Lab] = &[
                     "key_n_replaces_a_wrong_file_normal_by_formula_8_1",
                     "key_m_shows_the_cube_as_the_cpu_model_says",
                 ],
-            ),
+            )
+            .at(&["vertex normals by formula 8.1"]),
             extra(
                 5,
                 "another shading method, e.g. the cartoon shading of figure 8.7",
@@ -976,7 +1017,8 @@ pub const LABS: &[Lab] = &[
                     "glsl_equals_the_cpu_model_for_every_option",
                     "golden_extras_three_lights_toon_and_rough",
                 ],
-            ),
+            )
+            .at(&["toon shading"]),
             extra(
                 5,
                 "more material parameters, e.g. roughness",
@@ -984,7 +1026,8 @@ pub const LABS: &[Lab] = &[
                     "glsl_equals_the_cpu_model_for_every_option",
                     "golden_extras_three_lights_toon_and_rough",
                 ],
-            ),
+            )
+            .at(&["roughness"]),
             extra(
                 10,
                 "several light sources and how their intensities add up",
@@ -992,7 +1035,8 @@ pub const LABS: &[Lab] = &[
                     "key_x_maps_sums_above_one_by_clamp_scale_and_reinhard",
                     "golden_extras_three_lights_toon_and_rough",
                 ],
-            ),
+            )
+            .at(&["sums of several lights"]),
         ],
         extras_max_tenths: None,
         scenarios: &[
@@ -1038,35 +1082,40 @@ pub const LABS: &[Lab] = &[
                     "key_t_takes_kd_from_the_texel_at_uv_and_kd_without_it",
                     "the_texture_adds_detail_that_flat_phong_lacks",
                 ],
-            ),
+            )
+            .at(&["the diffuse colour from the texture", "the UV coordinates of the vertex", "the Phong model per fragment as in lab 8"]),
             extra(
                 3,
                 "_Ao.png, the ambient occlusion map",
                 &[
                     "ao_darkens_only_the_ambient_term_where_the_map_is_dark",
                 ],
-            ),
+            )
+            .at(&["ambient occlusion"]),
             extra(
                 3,
                 "_Glossiness.png, the glossiness map",
                 &[
                     "glossiness_sets_the_highlight_where_the_map_says",
                 ],
-            ),
+            )
+            .at(&["glossiness"]),
             extra(
                 5,
                 "_Normal.png, the normal map",
                 &[
                     "the_normal_map_tilts_the_normal_in_the_tangent_frame_mirrored_uvs_too",
                 ],
-            ),
+            )
+            .at(&["normal mapping", "the tangent frame"]),
             extra(
                 7,
                 "_Height.png, the height map",
                 &[
                     "parallax_shifts_the_texture_by_the_view_direction",
                 ],
-            ),
+            )
+            .at(&["parallax mapping", "the tangent frame"]),
         ],
         extras_max_tenths: None,
         scenarios: &[
@@ -1110,21 +1159,24 @@ pub const LABS: &[Lab] = &[
                 &[
                     "the_floor_behind_an_occluder_is_in_shadow_and_open_floor_is_lit",
                 ],
-            ),
+            )
+            .at(&["pass 1 into the light's map", "pass 1 sees the scene from the light", "pass 2 also", "the shadow test", "V'1 to the depth map"]),
             required(
                 "one spotlight",
                 &[
                     "outside_the_cone_is_ambient_only",
                     "each_body_shows_its_texel_lit_as_the_phong_model_says",
                 ],
-            ),
+            )
+            .at(&["spotlight i: nothing outside its cone"]),
             required(
                 "more than ten objects, each with its texture (10.2, as lab 9 maps them)",
                 &[
                     "more_than_ten_bodies_each_with_the_texture_its_mtl_names",
                     "each_body_shows_its_texel_lit_as_the_phong_model_says",
                 ],
-            ),
+            )
+            .at(&["the diffuse colour kd from the body's diffuse texture"]),
             extra(
                 10,
                 "remove the shadow mapping artefacts",
@@ -1132,7 +1184,8 @@ pub const LABS: &[Lab] = &[
                     "acne_without_the_bias_none_with_it_and_less_with_slope_bias_or_culling",
                     "pcf_softens_the_edges_of_the_hard_shadows_the_rays_predict",
                 ],
-            ),
+            )
+            .at(&["against acne", "shadow acne", "percentage-closer filtering"]),
             extra(
                 10,
                 "three spotlights in the primary colours with overlapping light",
@@ -1140,7 +1193,8 @@ pub const LABS: &[Lab] = &[
                     "three_coloured_lights_mix_where_they_overlap",
                     "each_coloured_light_casts_its_own_shadows",
                 ],
-            ),
+            )
+            .at(&["three spotlights in the primary colours"]),
         ],
         extras_max_tenths: None,
         scenarios: &[
