@@ -636,7 +636,7 @@ mod tests {
                 })
                 .collect()
         };
-        let all: Vec<String> = LABS.iter().flat_map(|l| regions_of(l)).collect();
+        let all: Vec<String> = LABS.iter().flat_map(&regions_of).collect();
         for lab in LABS {
             for task in lab.tasks {
                 assert!(
