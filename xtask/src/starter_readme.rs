@@ -38,18 +38,29 @@ pub fn student_readme(
          crate under `crates/`; you write the parts marked `// TODO(student):` (Rust in the lab's \
          crate, GLSL in `shaders/<lab>/`). Everything else (the window, the raster, shaders, \
          textures, model import, the scene classes) is the template in `crates/irg-core`.\n\n\
-         ## Work on a lab\n\n\
+         ## Work on a lab: write, check, hand in\n\n\
          ```sh\n\
          cargo run -p vjezba1            # open the lab's window (F1 lists its controls)\n\
-         cargo test -p vjezba1           # the lab's acceptance tests\n\
-         cargo run -p vjezba1 -- --headless --screenshot out.png   # one frame into a picture\n\
+         cargo xtask check vjezba1       # each task: passed or not, its points, where to write it\n\
+         cargo xtask handin vjezba1      # handin/<your name>-vjezba1.zip, what the teacher grades\n\
          ```\n\n\
+         `cargo xtask check` runs the lab's acceptance tests (the checks your teacher runs) and \
+         prints one line per task as the grader scores it: required tasks and the extras with the \
+         manual's points (\"0.3 boda\"), the extras' total after the lab's cap, and for a task \
+         that does not pass yet its first failing assertion and the file and line of its \
+         `// TODO(student):`. In a lab's folder `cargo xtask check` alone checks that lab; \
+         anywhere else it prints one line for every lab. `--task R1` checks one task, `--json` \
+         and `--junit FILE` write the result for other tools. It exits with 0 when every required \
+         task passes.\n\n\
+         `cargo xtask handin LAB` zips exactly what the grader takes: the lab crate's `src/` and \
+         `shaders/<lab>/` (your name from `git config user.name`, or `--name \"Ime Prezime\"`). \
+         The grader compiles the course's own `Cargo.toml`, tests and every file without a \
+         TODO, so write your code in the files the TODOs are in.\n\n\
          Until you write a part, the program still opens and draws what the template draws, and \
-         the terminal says once what is not written yet (`not written yet: ...`). The tests of a \
-         lab fail until its tasks are done; they are the checks your teacher runs. Replace the \
+         the terminal says once what is not written yet (`not written yet: ...`). Replace the \
          lines between a `// TODO(student):` line and its `// END TODO` with your code (the \
          `irg_core::missing!` call included), and keep the function signatures: the tests call \
-         them.\n\n",
+         them. `cargo test -p vjezba1` runs every test of the lab, with libtest's own output.\n\n",
     );
     if let Some(prerequisites) = section(teacher_readme, "## Prerequisites") {
         out.push_str(prerequisites.trim_end());
