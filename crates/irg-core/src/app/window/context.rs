@@ -195,8 +195,10 @@ pub(super) fn close_display(display: Display) {
         // SAFETY: called after every context and surface of the display was dropped.
         unsafe { egl.terminate() };
     }
+    // CGL's display needs no call: it goes when this function returns. (`drop` would be
+    // clippy's drop_non_drop, as glutin's Display has no Drop of its own there.)
     #[cfg(not(all(any(windows, unix), not(target_vendor = "apple"))))]
-    drop(display);
+    let _ = display;
 }
 
 /// The config a window's context uses: also the hidden window's of headless runs.
