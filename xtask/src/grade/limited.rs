@@ -145,6 +145,8 @@ fn kill_all(child: &mut std::process::Child) {
 mod tests {
     use super::*;
 
+    // `sh -c`: only the Unix tests start a shell (on Windows this would be dead code).
+    #[cfg(unix)]
     fn shell(script: &str) -> Command {
         let mut c = Command::new("sh");
         c.args(["-c", script]);
