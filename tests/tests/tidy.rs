@@ -409,7 +409,76 @@ fn every_module_starts_with_a_module_doc() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// 5. Comments and documents point only to files that exist
+// 5. The headless runner keeps each platform in its path's file
+// ---------------------------------------------------------------------------------------------
+
+/// The files of `crates/irg-core/src/app/headless/` that may name a platform (`cfg(windows)`,
+/// `target_os`, ...), each for a reason. The others (the runner, the framebuffer, the invisible
+/// window's hand-off) are the same on every system, so a fix for a Mac or a Windows PC touches
+/// only the file of its path.
+const HEADLESS_PLATFORM_FILES: &[(&str, &str)] = &[
+    (
+        "mod.rs",
+        "declares each path's module only where its API exists",
+    ),
+    (
+        "choice.rs",
+        "the platform's default paths, and why a path is missing on this platform",
+    ),
+    ("egl.rs", "the EGL device's path"),
+    ("cgl.rs", "macOS' CGL path"),
+];
+
+#[test]
+fn headless_platform_code_stays_in_its_paths_file() {
+    let platform = [
+        "target_os",
+        "target_vendor",
+        "target_family",
+        "target_env",
+        "target_arch",
+        "windows",
+        "unix",
+    ];
+    let dir = root().join("crates/irg-core/src/app/headless");
+    let files = rust_files(&dir);
+    let mut v = Violations::default();
+    for (name, _) in HEADLESS_PLATFORM_FILES {
+        if !files.iter().any(|f| f.ends_with(name)) {
+            v.push(
+                &dir.join(name),
+                1,
+                "named in HEADLESS_PLATFORM_FILES but missing".into(),
+            );
+        }
+    }
+    for path in &files {
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
+        if HEADLESS_PLATFORM_FILES
+            .iter()
+            .any(|(n, _)| name.as_deref() == Some(*n))
+        {
+            continue;
+        }
+        for t in lex(&read(path)).tokens() {
+            if platform.contains(&t.text.as_str()) {
+                v.push(
+                    path,
+                    t.line,
+                    format!(
+                        "names the platform (`{}`): platform code of the headless runner lives in \
+                         its path's file (HEADLESS_PLATFORM_FILES of tests/tests/tidy.rs)",
+                        t.text
+                    ),
+                );
+            }
+        }
+    }
+    v.assert("the headless runner's platform code stays in the files of its paths");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 6. Comments and documents point only to files that exist
 // ---------------------------------------------------------------------------------------------
 
 /// The extensions of the files a comment may point to.
