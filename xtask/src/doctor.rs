@@ -1,6 +1,6 @@
 //! `cargo xtask doctor`: tells a student what their machine offers and what to install.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use anyhow::Result;
@@ -166,6 +166,145 @@ fn install_lines(missing: &[&Requirement]) -> [(&'static str, String); 3] {
     ]
 }
 
+/// The kinds of Mac the README's set-up tells apart, each with its own assimp.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mac {
+    /// An Intel Mac: russimp's `prebuilt` downloads assimp for `x86_64-apple-darwin`.
+    Intel,
+    /// Apple Silicon with the native arm64 toolchain: russimp-sys has no package for
+    /// `aarch64-apple-darwin`, so the build links Homebrew's assimp from `/opt/homebrew/lib`.
+    AppleSilicon,
+    /// Apple Silicon with the x86_64 toolchain under Rosetta 2 (the README's fallback): the
+    /// x86_64 package, as on an Intel Mac.
+    Rosetta,
+}
+
+impl Mac {
+    /// The kind that doctor itself runs as: it is built by the toolchain that builds the labs, so
+    /// its architecture is theirs, and Rosetta says whether it is translated.
+    fn current() -> Mac {
+        let translated = Command::new("sysctl")
+            .args(["-n", "sysctl.proc_translated"])
+            .output()
+            .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).trim() == "1");
+        Mac::of(cfg!(target_arch = "aarch64"), translated)
+    }
+
+    fn of(arm64_toolchain: bool, translated: bool) -> Mac {
+        match (arm64_toolchain, translated) {
+            (true, _) => Mac::AppleSilicon,
+            (false, true) => Mac::Rosetta,
+            (false, false) => Mac::Intel,
+        }
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            Mac::Intel => "an Intel Mac (x86_64): assimp comes with russimp's `prebuilt` download",
+            Mac::AppleSilicon => {
+                "Apple Silicon, native arm64 toolchain: assimp comes from Homebrew (/opt/homebrew)"
+            }
+            Mac::Rosetta => {
+                "Apple Silicon, x86_64 toolchain under Rosetta 2 (the fallback): assimp comes with \
+                 russimp's `prebuilt` download"
+            }
+        }
+    }
+}
+
+/// One requirement on a Mac or a Windows PC: whether it is met and the README's step for it.
+#[derive(Debug)]
+struct Need {
+    what: &'static str,
+    ok: bool,
+    fix: &'static str,
+}
+
+/// What a Mac of `kind` needs; `exists` tells whether a file is there.
+fn mac_needs(kind: Mac, exists: &dyn Fn(&Path) -> bool) -> Vec<Need> {
+    // clang-sys's own places (bindgen loads libclang from them), and LIBCLANG_PATH's.
+    let libclang = std::env::var_os("LIBCLANG_PATH")
+        .is_some_and(|d| exists(&Path::new(&d).join("libclang.dylib")))
+        || [
+            "/Library/Developer/CommandLineTools/usr/lib/libclang.dylib",
+            "/Applications/Xcode.app/Contents/Developer/Toolchains/XcodeDefault.xctoolchain/usr/lib/libclang.dylib",
+        ]
+        .iter()
+        .any(|f| exists(Path::new(f)));
+    let mut needs = vec![Need {
+        what: "Xcode Command Line Tools (the C compiler, the linker, libclang for bindgen)",
+        ok: libclang,
+        fix: "xcode-select --install",
+    }];
+    if kind == Mac::AppleSilicon {
+        needs.push(Need {
+            what: "Homebrew in /opt/homebrew (russimp-sys's build script links from its lib/)",
+            ok: exists(Path::new("/opt/homebrew/bin/brew")),
+            fix: "install Homebrew as https://brew.sh says",
+        });
+        needs.push(Need {
+            what: "Homebrew's assimp (no prebuilt assimp exists for aarch64-apple-darwin)",
+            ok: exists(Path::new("/opt/homebrew/lib/libassimp.dylib")),
+            fix: "brew install assimp (or the Rosetta route of the README, set-up on macOS)",
+        });
+    }
+    needs
+}
+
+/// What a Windows PC needs; `arm64` and `msvc` describe doctor's own toolchain, which builds
+/// the labs, and `exists` tells whether a file is there.
+fn windows_needs(arm64: bool, msvc: bool, exists: &dyn Fn(&Path) -> bool) -> Vec<Need> {
+    let program_files = |var: &str, default: &str| {
+        std::env::var_os(var).map_or_else(|| PathBuf::from(default), PathBuf::from)
+    };
+    let libclang = std::env::var_os("LIBCLANG_PATH")
+        .is_some_and(|d| exists(&Path::new(&d).join("libclang.dll")))
+        || exists(
+            &program_files("ProgramFiles", r"C:\Program Files").join(r"LLVM\bin\libclang.dll"),
+        );
+    let installer = program_files("ProgramFiles(x86)", r"C:\Program Files (x86)")
+        .join(r"Microsoft Visual Studio\Installer\vswhere.exe");
+    vec![
+        Need {
+            what: "the MSVC toolchain (russimp-sys cannot build with the GNU one)",
+            ok: msvc,
+            fix: "rustup default stable-x86_64-pc-windows-msvc",
+        },
+        Need {
+            what: "an x86_64 toolchain (russimp-sys publishes no prebuilt assimp for ARM Windows)",
+            ok: !arm64,
+            fix: "rustup default stable-x86_64-pc-windows-msvc",
+        },
+        Need {
+            what: "Visual Studio Build Tools, \"Desktop development with C++\" (link.exe, the SDK)",
+            ok: exists(&installer),
+            fix: "the Visual Studio Installer (README, set-up on Windows, step 1)",
+        },
+        Need {
+            what: "LLVM's libclang (bindgen in russimp-sys's build script)",
+            ok: libclang,
+            fix: "winget install LLVM.LLVM, or set LIBCLANG_PATH to the folder with libclang.dll",
+        },
+    ]
+}
+
+/// Prints the needs of a Mac or a Windows PC and what to do for those not met. The probes only
+/// look in the usual places, so the build is tried anyway: where it fails, these lines say why.
+fn print_needs(title: &str, needs: &[Need]) {
+    println!("== {title} ==");
+    for n in needs {
+        println!("  [{}] {}", if n.ok { "ok" } else { "missing" }, n.what);
+    }
+    if needs.iter().all(|n| n.ok) {
+        println!("  everything the build needs is installed");
+    } else {
+        println!("Install what is missing:");
+        for n in needs.iter().filter(|n| !n.ok) {
+            println!("  {}", n.fix);
+        }
+    }
+}
+
 /// Checks the system first (doctor itself builds without any of it, so it can say what is
 /// missing), then builds the smallest program and reports the OpenGL it gets, headless and in a
 /// window.
@@ -197,10 +336,28 @@ pub fn run(root: &Path) -> Result<()> {
             }
             println!("then run `cargo xtask doctor` again for the OpenGL checks.");
         }
+    } else if cfg!(target_os = "macos") {
+        let mac = Mac::current();
+        print_needs(
+            &format!("macOS: {}", mac.describe()),
+            &mac_needs(mac, &|p| p.exists()),
+        );
+        println!("  OpenGL 3.3 core comes with macOS (4.1 core through CGL)");
+    } else if cfg!(windows) {
+        print_needs(
+            "Windows",
+            &windows_needs(
+                cfg!(target_arch = "aarch64"),
+                cfg!(target_env = "msvc"),
+                &|p| p.is_file(),
+            ),
+        );
+        println!(
+            "  OpenGL 3.3 needs the GPU vendor's driver (Remote Desktop and most VMs offer 1.1)"
+        );
     } else {
         println!("== Other systems ==");
-        println!("  macOS:   OpenGL 3.3 core comes with the OS; russimp's `prebuilt` feature brings assimp");
-        println!("  Windows: install the GPU vendor's driver for OpenGL 3.3; russimp's `prebuilt` feature brings assimp");
+        println!("  doctor knows Linux, macOS and Windows; the build needs assimp, libclang and OpenGL 3.3");
     }
     if !missing.is_empty() {
         return Ok(());
@@ -316,6 +473,61 @@ mod tests {
             Some("EGL device")
         );
         assert_eq!(headless_path("OpenGL 4.5 on llvmpipe"), None);
+    }
+
+    #[test]
+    fn each_kind_of_mac_is_told_its_own_assimp() {
+        assert_eq!(Mac::of(true, false), Mac::AppleSilicon);
+        assert_eq!(Mac::of(false, true), Mac::Rosetta);
+        assert_eq!(Mac::of(false, false), Mac::Intel);
+        let nothing = |_: &Path| false;
+        let fixes = |mac| -> Vec<&str> { mac_needs(mac, &nothing).iter().map(|n| n.fix).collect() };
+        assert!(fixes(Mac::AppleSilicon).contains(
+            &"brew install assimp (or the Rosetta route of the README, set-up on macOS)"
+        ));
+        for mac in [Mac::Intel, Mac::Rosetta, Mac::AppleSilicon] {
+            assert!(fixes(mac).contains(&"xcode-select --install"), "{mac:?}");
+        }
+        for mac in [Mac::Intel, Mac::Rosetta] {
+            assert!(!fixes(mac).iter().any(|f| f.contains("brew")), "{mac:?}");
+        }
+        let all = |_: &Path| true;
+        assert!(mac_needs(Mac::AppleSilicon, &all).iter().all(|n| n.ok));
+    }
+
+    #[test]
+    fn windows_names_the_toolchain_and_libclang() {
+        let nothing = |_: &Path| false;
+        let missing = |arm64, msvc| -> Vec<&str> {
+            windows_needs(arm64, msvc, &nothing)
+                .iter()
+                .filter(|n| !n.ok)
+                .map(|n| n.what)
+                .collect()
+        };
+        let x64 = missing(false, true);
+        assert!(x64.iter().any(|w| w.contains("libclang")), "{x64:?}");
+        assert!(!x64.iter().any(|w| w.contains("toolchain")), "{x64:?}");
+        assert!(missing(true, true)
+            .iter()
+            .any(|w| w.contains("x86_64 toolchain")));
+        assert!(missing(false, false).iter().any(|w| w.contains("MSVC")));
+    }
+
+    /// What doctor tells a Mac or a Windows PC to run is in the README's set-up, the Rosetta
+    /// fallback it points to included.
+    #[test]
+    fn the_readme_has_the_mac_and_windows_steps() {
+        let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md"))
+            .expect("README.md");
+        for command in [
+            "brew install assimp",
+            "xcode-select --install",
+            "winget install LLVM.LLVM",
+            "rustup override set stable-x86_64-apple-darwin",
+        ] {
+            assert!(readme.contains(command), "README.md lacks `{command}`");
+        }
     }
 
     /// The README's prerequisites lines are what doctor prints when everything is missing, so a
