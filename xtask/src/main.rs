@@ -5,6 +5,7 @@
 //! - `gen-resources`: regenerates `resources/` deterministically.
 //! - `bless`: rewrites the golden images from the current rendering (never under CI).
 //! - `doctor`: what OpenGL this machine offers and which system packages are missing.
+//! - `cross-check`: clippy for Windows and Apple Silicon macOS from Linux (no linking).
 //! - `bench`: the benchmarks, each printing its ratio against a baseline measured in the same run.
 //! - `soak`: every 3D lab for 10,000 headless frames with all its controls switched; memory,
 //!   live GL objects and GL errors must stay flat.
@@ -15,6 +16,7 @@
 //! - `gallery [--check]`: every lab's scenarios rendered into `docs/gallery/` (or checked). // teacher only
 
 mod course; // teacher only
+mod cross_check;
 mod doctor;
 mod gallery; // teacher only
 mod gen_resources;
@@ -29,7 +31,7 @@ use std::process::{Command, ExitCode};
 use anyhow::{bail, Context, Result};
 
 const USAGE: &str = concat!(
-    "usage: cargo xtask <dist [BIN...] | gen-resources | bless | doctor | bench | soak",
+    "usage: cargo xtask <dist [BIN...] | gen-resources | bless | doctor | cross-check | bench | soak",
     " | starter OUT [--labs vjezba1,vjezba2] | starter-check", // teacher only
     " | gallery [--check]",                                    // teacher only
     " | grade --lab LAB SUBMISSION... [--out DIR] [--jobs N] | grade-check", // teacher only
@@ -43,6 +45,7 @@ fn main() -> ExitCode {
         Some("gen-resources") => gen_resources::run(&root()),
         Some("bless") => bless(),
         Some("doctor") => doctor::run(&root()),
+        Some("cross-check") => cross_check::run(&root()),
         Some("bench") => bench(),
         Some("soak") => soak(),
         Some("starter") => starter::run(&root(), &args[1..]), // teacher only
