@@ -1,7 +1,8 @@
 # CI on GitHub: the full .ci/run on Ubuntu, and on Windows and macOS what a student does there
 # (README.md, "Prerequisites"): build every binary, run the tests, and check that a `cargo xtask dist`
-# folder runs from a folder whose name has spaces and non-ASCII letters. .ci/run checks this file
-# with actionlint.
+# folder runs from a folder whose name has spaces and non-ASCII letters. macOS twice: an Apple
+# Silicon Mac's native build, and the README's Rosetta fallback (also an Intel Mac's assimp).
+# .ci/run checks this file with actionlint.
 name: CI
 
 on:
@@ -53,12 +54,20 @@ jobs:
       - uses: actions/checkout@v5
         with:
           path: Ivana Horvat-Šimić/irglab-rs
-      # bindgen (russimp-sys's build script) needs libclang: the runner has LLVM, as a student gets it
-      # with `winget install LLVM.LLVM`.
+      # README.md, set-up on Windows, step 1: the MSVC toolchain, x86_64 (the one russimp-sys has a
+      # prebuilt assimp for).
       - name: Rust (stable, MSVC)
         run: |
           rustup update stable --no-self-update
-          rustup default stable
+          rustup default stable-x86_64-pc-windows-msvc
+          rustc -vV
+          if (-not (rustc -vV | Select-String -Quiet '^host: x86_64-pc-windows-msvc$')) { Write-Error "not the x86_64 MSVC toolchain"; exit 1 }
+      # Step 2: bindgen (russimp-sys's build script) finds libclang in C:\Program Files\LLVM, where
+      # `winget install LLVM.LLVM` puts it and where the runner has it, without LIBCLANG_PATH.
+      - name: LLVM where the README's winget puts it
+        run: |
+          if (-not (Test-Path 'C:\Program Files\LLVM\bin\libclang.dll')) { Write-Error "no C:\Program Files\LLVM\bin\libclang.dll: the build would not find libclang as a student's does"; exit 1 }
+          if ($env:LIBCLANG_PATH) { Write-Output "::warning::LIBCLANG_PATH is set on this runner ($env:LIBCLANG_PATH): the build does not find libclang the README's way" }
       - name: Build every binary
         run: cargo build --workspace --all-targets --locked
       # A runner without a GPU has only Windows' OpenGL 1.1: then the GL tests are skipped, with a
@@ -90,10 +99,11 @@ jobs:
           if ($LASTEXITCODE -ne 0) { exit 1 }
 
   macos:
-    # russimp-sys publishes its prebuilt assimp for x86_64 Macs only, so on Apple Silicon (this
-    # runner, and most students' Macs) the labs are built for x86_64 and run under Rosetta 2.
-    name: macOS (Apple Silicon, x86_64 toolchain under Rosetta 2)
-    runs-on: macos-latest
+    # A student's Apple Silicon Mac, native: the arm64 toolchain and Homebrew's assimp (russimp-sys
+    # has no prebuilt assimp for aarch64-apple-darwin; its build script links from
+    # /opt/homebrew/lib), as README.md's set-up on macOS says.
+    name: macOS (Apple Silicon, native arm64, Homebrew's assimp)
+    runs-on: macos-15
     timeout-minutes: 120
     defaults:
       run:
@@ -102,12 +112,13 @@ jobs:
       - uses: actions/checkout@v5
         with:
           path: Ivana Horvat-Šimić/irglab-rs
-      - name: Rosetta 2 and the x86_64 toolchain (README, macOS)
+      - name: Rust (stable, the native arm64 toolchain rustup installs)
         run: |
-          sudo softwareupdate --install-rosetta --agree-to-license
-          rustup toolchain install stable-x86_64-apple-darwin --profile minimal --force-non-host --no-self-update
-          rustup override set stable-x86_64-apple-darwin
-          rustc -vV | grep '^host: x86_64-apple-darwin$'
+          rustup update stable --no-self-update
+          rustup default stable
+          rustc -vV | grep '^host: aarch64-apple-darwin$'
+      - name: assimp from Homebrew (README, macOS, Apple Silicon)
+        run: brew install assimp
       - name: Build every binary
         run: cargo build --workspace --all-targets --locked
       # Headless runs and GL tests go through CGL (no window). A runner whose virtual GPU offers no
@@ -120,6 +131,52 @@ jobs:
             export IRG_SKIP_GL=1
           fi
           cargo test --workspace --locked
+      - name: cargo xtask dist, run from another folder
+        run: |
+          cargo xtask dist primjer-assimp
+          lab="$RUNNER_TEMP/Ivana Horvat-Šimić/lab 4"
+          mkdir -p "$lab"
+          cp -R dist/primjer-assimp/. "$lab/"
+          ls "$lab"
+          otool -L "$lab/primjer-assimp"
+          # Homebrew's libassimp has an absolute install name, so the binary loads it from
+          # /opt/homebrew wherever the folder is, and dist carries no copy: such a folder runs on
+          # Macs with `brew install assimp`.
+          otool -L "$lab/primjer-assimp" | grep -q '/opt/homebrew/.*libassimp'
+          if ls "$lab"/libassimp*.dylib >/dev/null 2>&1; then
+            echo "dist carried a libassimp on Apple Silicon: README.md says it loads Homebrew's"
+            exit 1
+          fi
+          cd "$RUNNER_TEMP"
+          "$lab/primjer-assimp"
+          "$lab/primjer-assimp" "$lab/resources/kocka.obj"
+
+  macos-rosetta:
+    # The README's fallback for an Apple Silicon Mac without Homebrew's assimp: the x86_64
+    # toolchain under Rosetta 2, which links russimp-sys's prebuilt x86_64 assimp (also what an
+    # Intel Mac gets). primjer-assimp is the lab that imports models and needs no OpenGL, so it
+    # shows the download, the link and the library's loading, with and without dist.
+    name: macOS (Apple Silicon, x86_64 toolchain under Rosetta 2, prebuilt assimp)
+    runs-on: macos-15
+    timeout-minutes: 60
+    defaults:
+      run:
+        working-directory: Ivana Horvat-Šimić/irglab-rs
+    steps:
+      - uses: actions/checkout@v5
+        with:
+          path: Ivana Horvat-Šimić/irglab-rs
+      - name: Rosetta 2 and the x86_64 toolchain (README, macOS, the fallback)
+        run: |
+          sudo softwareupdate --install-rosetta --agree-to-license
+          rustup toolchain install stable-x86_64-apple-darwin --profile minimal --force-non-host --no-self-update
+          rustup override set stable-x86_64-apple-darwin
+          rustc -vV | grep '^host: x86_64-apple-darwin$'
+      - name: primjer-assimp and its tests
+        run: |
+          cargo xtask doctor
+          cargo test -p primjer-assimp --locked
+          cargo run -q -p primjer-assimp --locked
       - name: cargo xtask dist, run from another folder
         run: |
           cargo xtask dist primjer-assimp
