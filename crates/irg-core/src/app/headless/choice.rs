@@ -118,6 +118,7 @@ fn no_context(forced: bool, failures: &[(HeadlessPath, String)]) -> StartError {
 pub(super) struct HeadlessGl {
     /// The glow context.
     pub(super) gl: glow::Context,
+    /// What keeps `gl`'s context alive; the run holds it after everything that draws.
     pub(super) keep: KeepAlive,
 }
 
@@ -138,6 +139,7 @@ pub(super) enum KeepAlive {
 }
 
 impl KeepAlive {
+    /// The address of the GL function `name` in the context's own API, null when it lacks it.
     pub(super) fn get_proc_address(&self, name: &CStr) -> *const c_void {
         match self {
             KeepAlive::Glutin { display, .. } => display.get_proc_address(name),
