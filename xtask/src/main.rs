@@ -8,6 +8,7 @@ mod cargo;
 mod check;
 mod classroom; // teacher only
 mod course;
+mod cross_check;
 mod dist;
 mod doctor;
 mod files;
@@ -22,8 +23,8 @@ mod scenario; // teacher only
 mod score;
 mod soak;
 mod starter; // teacher only
-mod starter_check;
-mod starter_readme; // teacher only // teacher only
+mod starter_check; // teacher only
+mod starter_readme; // teacher only
 
 use std::process::ExitCode;
 
@@ -47,6 +48,8 @@ enum Command {
     Bless,
     /// The system packages the build needs, and the OpenGL this machine offers.
     Doctor,
+    /// Clippy for Windows and Apple Silicon macOS from here (type-checked, not linked).
+    CrossCheck,
     /// The benchmarks, each against a baseline measured in the same run.
     Bench,
     /// Every 3D lab for 10,000 headless frames; memory, GL objects and errors must stay flat.
@@ -77,6 +80,7 @@ fn main() -> ExitCode {
         Command::GenResources => gen_resources::run(&root),
         Command::Bless => bless::run(&root),
         Command::Doctor => doctor::run(&root),
+        Command::CrossCheck => cross_check::run(&root),
         Command::Bench => bench::run(&root),
         Command::Soak => soak::run(&root),
         Command::Check(args) => check::run(&root, &args),

@@ -175,6 +175,8 @@ fn attach_channel(_command: &mut Command) -> std::io::Result<Option<std::io::Pip
 mod tests {
     use super::*;
 
+    // `sh -c`: only the Unix tests start a shell (on Windows this would be dead code).
+    #[cfg(unix)]
     fn shell(script: &str) -> Command {
         let mut c = Command::new("sh");
         c.args(["-c", script]);
