@@ -12,7 +12,7 @@ use std::process::Command;
 
 use anyhow::{bail, Context, Result};
 
-use crate::course::{self, points, Lab, Task, LABS};
+use crate::course::{self, points, tag, Lab, Task, LABS};
 use crate::libtest;
 use crate::score::{self, Outcome, Score, TestOutcome};
 
@@ -31,21 +31,6 @@ pub struct Args {
     /// Also write the result as JUnit XML (one test case per task), for GitLab, Jenkins, IDEs.
     #[arg(long)]
     pub junit: Option<PathBuf>,
-}
-
-/// `R1`, `R2` for required tasks and `E1`, `E2` for extras, in the table's order (the grader's
-/// CSV columns and the Classroom steps use the same).
-pub fn tag(lab: &Lab, index: usize) -> String {
-    let task = &lab.tasks[index];
-    let same_kind = lab.tasks[..index]
-        .iter()
-        .filter(|t| t.tenths.is_some() == task.tenths.is_some())
-        .count();
-    format!(
-        "{}{}",
-        if task.tenths.is_some() { 'E' } else { 'R' },
-        same_kind + 1
-    )
 }
 
 /// The task of `lab` that `tag` names.

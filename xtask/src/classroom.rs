@@ -8,8 +8,7 @@
 
 use std::fmt::Write as _;
 
-use crate::check::tag;
-use crate::course::{points, Lab};
+use crate::course::{points, tag, Lab};
 
 /// Where the workflow goes in the starter.
 pub const PATH: &str = ".github/workflows/classroom.yml";

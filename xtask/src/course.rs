@@ -1235,6 +1235,21 @@ pub fn lab(name: &str) -> Result<&'static Lab, String> {
     })
 }
 
+/// `R1`, `R2` for required tasks and `E1`, `E2` for extras, in the table's order (the grader's
+/// CSV columns and the Classroom steps use the same).
+pub fn tag(lab: &Lab, index: usize) -> String {
+    let task = &lab.tasks[index];
+    let same_kind = lab.tasks[..index]
+        .iter()
+        .filter(|t| t.tenths.is_some() == task.tenths.is_some())
+        .count();
+    format!(
+        "{}{}",
+        if task.tenths.is_some() { 'E' } else { 'R' },
+        same_kind + 1
+    )
+}
+
 /// "0.3", "1.0": tenths of a point as the manual writes them.
 pub fn points(tenths: u32) -> String {
     format!("{}.{}", tenths / 10, tenths % 10)

@@ -122,8 +122,10 @@ pub fn run(root: &Path) -> Result<()> {
     let workflow = std::fs::read_to_string(&workflow_path)
         .with_context(|| format!("reading {}", workflow_path.display()))?;
     let steps = crate::classroom::read(&workflow);
-    println!("\n| lab | Classroom steps | points on the solution | on the starter | required tasks failing on the starter |");
-    println!("|---|---:|---:|---:|---:|");
+    println!("\n| lab | Classroom steps | points on the solution | on the starter | required tasks failing on the starter | seconds of its steps on the solution |");
+    println!("|---|---:|---:|---:|---:|---:|");
+    // What a push costs in runner minutes is mostly these steps (the README's Classroom section).
+    let mut all_seconds = 0.0;
     let mut problems = Vec::new();
     for lab in LABS.iter().filter(|l| !l.tasks.is_empty()) {
         let prefix = format!("cargo xtask check {} ", lab.name);
@@ -141,12 +143,17 @@ pub fn run(root: &Path) -> Result<()> {
         }
         let mut points = [0u32; 2];
         let mut required_failing = 0;
+        let mut seconds = 0.0;
         for (i, step) in lab_steps.iter().enumerate() {
             for (w, (dir, target)) in [(root, &solution_target), (a.as_path(), &target)]
                 .into_iter()
                 .enumerate()
             {
+                let started = std::time::Instant::now();
                 let passed = classroom_step(dir, target, &step.command)?;
+                if w == 0 {
+                    seconds += started.elapsed().as_secs_f64();
+                }
                 if passed {
                     points[w] += step.max_score;
                 }
@@ -158,12 +165,13 @@ pub fn run(root: &Path) -> Result<()> {
             }
         }
         println!(
-            "| {} | {} | {} | {} | {required_failing} |",
+            "| {} | {} | {} | {} | {required_failing} | {seconds:.0} |",
             lab.name,
             lab_steps.len(),
             points[0],
             points[1]
         );
+        all_seconds += seconds;
         // A test may only be missing from the starter because it sits inside a solution region
         // (a check of the solution's own helper); every starter test is one of the solution's.
         let solved = test_names(root, &solution_target, lab)?;
@@ -183,7 +191,7 @@ pub fn run(root: &Path) -> Result<()> {
             problems.join("\n")
         );
     }
-    println!("\nstarter-check: every Classroom step passes on the solution, and on the starter none does");
+    println!("\nstarter-check: every Classroom step passes on the solution, and on the starter none does; all steps on the solution: {all_seconds:.0} s");
     // The student's own check, whole, on one lab: all passes on the solution; on the starter it
     // fails and says where each TODO of a required task is.
     let lab1 = "vjezba1";
@@ -207,6 +215,7 @@ pub fn run(root: &Path) -> Result<()> {
         );
     }
     println!("starter-check: cargo xtask check {lab1} passes on the solution and names the TODOs on the starter");
+    round_trip(root, &[(root, &solution_target), (&a, &target)], lab1)?;
     // The template's own tests know nothing of the labs' solutions: they pass for students too.
     checked(
         {
@@ -227,6 +236,101 @@ pub fn run(root: &Path) -> Result<()> {
     )?;
     println!("starter-check: the template's own tests pass in the starter");
     Ok(())
+}
+
+/// The student's loop end to end on each workspace of `workspaces` (a folder and the target it
+/// builds into): `cargo xtask handin LAB`'s zip, graded by `cargo xtask grade`, gets the row that
+/// `cargo xtask check LAB --json` gives the same workspace.
+fn round_trip(root: &Path, workspaces: &[(&Path, &PathBuf)], lab: &str) -> Result<()> {
+    let scratch = Scratch::new("irg-round-trip")?;
+    let mut zips = Vec::new();
+    let mut expected = Vec::new();
+    for (n, (dir, target)) in workspaces.iter().enumerate() {
+        let name = format!("round-trip-{n}");
+        checked(
+            {
+                let mut c = cargo_in(dir, target);
+                c.args(["xtask", "handin", lab, "--name", &name]);
+                c
+            },
+            &format!("cargo xtask handin {lab} in {}", dir.display()),
+        )?;
+        let made = dir.join("handin").join(format!("{name}-{lab}.zip"));
+        let zip = scratch
+            .path()
+            .join(made.file_name().context("a zip's name")?);
+        std::fs::rename(&made, &zip).with_context(|| format!("moving {}", made.display()))?;
+        // The folder handin made, if the zip was all it held.
+        let _ = std::fs::remove_dir(dir.join("handin"));
+        let json = cargo_in(dir, target)
+            .args(["xtask", "check", lab, "--json"])
+            .output()
+            .context("running cargo xtask check --json")?;
+        let json: serde_json::Value = serde_json::from_slice(&json.stdout)
+            .context("cargo xtask check --json printed no JSON")?;
+        expected.push((format!("{name}-{lab}"), row_of_check(&json)?));
+        zips.push(zip);
+    }
+    let lab_entry = crate::course::lab(lab).map_err(anyhow::Error::msg)?;
+    let out = scratch.path().join("graded");
+    crate::grade::run(
+        root,
+        &crate::grade::Args {
+            lab: lab_entry,
+            out: Some(out.clone()),
+            jobs: 1,
+            build_limit: 300,
+            test_limit: 60,
+            tests_limit: 600,
+            no_sandbox: false,
+            submissions: zips,
+        },
+    )?;
+    let csv = std::fs::read_to_string(out.join("grades.csv")).context("reading grades.csv")?;
+    let mut reader = csv::Reader::from_reader(csv.as_bytes());
+    let mut rows = BTreeMap::new();
+    for record in reader.records() {
+        let record = record?;
+        let cells: Vec<&str> = record.iter().collect();
+        if let Some((id, rest)) = cells.split_first() {
+            // The row without its last column, the lines to read (the check has none).
+            let scored = &rest[..rest.len().saturating_sub(1)];
+            rows.insert(id.to_string(), scored.join(","));
+        }
+    }
+    for (id, want) in &expected {
+        let got = rows.get(id).map_or("no row", String::as_str);
+        if got != want {
+            bail!("{id}: graded {got}, but cargo xtask check gives {want}");
+        }
+        println!("starter-check: handin, then grade: {id} is {got}, as cargo xtask check has it");
+    }
+    Ok(())
+}
+
+/// The grader's CSV row (after the student, without the lines to read) that `check --json`'s
+/// result amounts to.
+fn row_of_check(json: &serde_json::Value) -> Result<String> {
+    let field =
+        |v: &serde_json::Value, key: &str| v.get(key).cloned().context(format!("no `{key}`"));
+    let yes_no = |b: bool| if b { "yes" } else { "no" }.to_string();
+    let mut row = vec![yes_no(field(json, "built")?.as_bool().unwrap_or(false))];
+    let tasks = field(json, "tasks")?;
+    let mut all_required = true;
+    for task in tasks.as_array().context("`tasks` is no list")? {
+        let passed = field(task, "passed")?.as_bool().unwrap_or(false);
+        if field(task, "required")?.as_bool().unwrap_or(false) {
+            all_required &= passed;
+            row.push(u8::from(passed).to_string());
+        } else if passed {
+            row.push(field(task, "points")?.as_str().unwrap_or("").to_string());
+        } else {
+            row.push(crate::course::points(0));
+        }
+    }
+    row.push(yes_no(all_required));
+    row.push(field(json, "extras")?.as_str().unwrap_or("").to_string());
+    Ok(row.join(","))
 }
 
 /// Runs a Classroom step's `command` in the workspace `dir` (building into `target`) as the
@@ -273,7 +377,7 @@ fn test_names(dir: &Path, target: &Path, lab: &Lab) -> Result<Vec<String>> {
 /// starter (a required task handed out as done, or an extra's points for nothing).
 fn step_problem(lab: &Lab, index: usize, on_starter: bool, passed: bool) -> Option<String> {
     let task = lab.tasks.get(index)?;
-    let tag = crate::check::tag(lab, index);
+    let tag = crate::course::tag(lab, index);
     match (on_starter, passed) {
         (false, false) => Some(format!("{} {tag} fails on the solution", lab.name)),
         (true, true) if task.tenths.is_none() => Some(format!(

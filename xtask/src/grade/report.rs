@@ -512,7 +512,7 @@ pub fn csv(lab: &'static Lab, graded: &[Graded], expectations: &Expectations) ->
     for (i, t) in lab.tasks.iter().enumerate() {
         header.push(format!(
             "{} {}: {}",
-            task_tag(lab, i),
+            crate::course::tag(lab, i),
             task_kind(t.tenths),
             t.what
         ));
@@ -537,20 +537,6 @@ pub fn csv(lab: &'static Lab, graded: &[Graded], expectations: &Expectations) ->
         writer.write_record(&row)?;
     }
     writer.into_inner().context("writing grades.csv")
-}
-
-/// `R1`, `R2` for required tasks and `E1`, `E2` for extras, in the table's order.
-fn task_tag(lab: &Lab, index: usize) -> String {
-    let task = &lab.tasks[index];
-    let same_kind = lab.tasks[..index]
-        .iter()
-        .filter(|t| t.tenths.is_some() == task.tenths.is_some())
-        .count();
-    format!(
-        "{}{}",
-        if task.tenths.is_some() { 'E' } else { 'R' },
-        same_kind + 1
-    )
 }
 
 /// A folder of the report as a relative URL (each segment percent-encoded: ids hold spaces,
