@@ -1,8 +1,8 @@
-//! Cargo as the chores run it: the workspace root, its target directory, cargo commands in this
-//! workspace or another one, and their output. A leaf: it knows no verb.
+//! Cargo as the chores run it: the workspace root, its target directory, cargo commands and
+//! their output. A leaf: it knows no verb.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
 use anyhow::{bail, Context, Result};
 
@@ -18,27 +18,10 @@ pub fn program() -> PathBuf {
     std::env::var_os("CARGO").map_or_else(|| "cargo".into(), PathBuf::from)
 }
 
-/// The rustc that cargo uses (`RUSTC`), else `rustc` (rustup's proxy picks the toolchain cargo
-/// runs with).
-pub fn rustc() -> PathBuf {
-    std::env::var_os("RUSTC").map_or_else(|| "rustc".into(), PathBuf::from)
-}
-
 /// Cargo in the workspace `root`.
 pub fn cargo(root: &Path) -> Command {
     let mut c = Command::new(program());
     c.current_dir(root);
-    c
-}
-
-/// Cargo in the workspace `dir`, building into `target`: another workspace laid out like this one
-/// (the starter, a grading workspace) needs a target of its own, because cargo names a workspace
-/// member's artifacts by its path relative to the workspace and decides freshness by file times.
-/// The assets are the ones beside the sources, not the ones compiled into the last irg-core built
-/// there.
-pub fn cargo_in(dir: &Path, target: &Path) -> Command {
-    let mut c = cargo(dir);
-    c.env("CARGO_TARGET_DIR", target).env("IRG_ASSETS", dir);
     c
 }
 
@@ -56,23 +39,6 @@ pub fn run(mut command: Command) -> Result<()> {
         bail!("{command:?} failed ({status})");
     }
     Ok(())
-}
-
-/// Runs `command` capturing its output; when it fails, the error is `what` with the last lines of
-/// both streams.
-pub fn checked(mut command: Command, what: &str) -> Result<Output> {
-    let output = command
-        .output()
-        .with_context(|| format!("cannot run {what}"))?;
-    if !output.status.success() {
-        bail!(
-            "{what} failed ({}):\n{}\n\n{}",
-            output.status,
-            last_lines(&String::from_utf8_lossy(&output.stdout), 60),
-            last_lines(&String::from_utf8_lossy(&output.stderr), 60)
-        );
-    }
-    Ok(output)
 }
 
 /// The last `n` lines of a program's output, where what went wrong is.

@@ -424,6 +424,8 @@ pub fn json(root: &Path, checked: &Checked) -> serde_json::Value {
         .collect();
     serde_json::json!({
         "lab": lab.name,
+        "chapter": lab.chapter,
+        "asks": lab.asks,
         "built": checked.build_errors.is_none(),
         "build_errors": checked.build_errors,
         "tasks": tasks,

@@ -1,34 +1,9 @@
-//! Files and folders as the chores handle them: a scratch folder that cleans up after itself, a
-//! plain recursive copy, and the workspace's binaries. A leaf: it knows no verb.
+//! Files and folders as the chores handle them: a plain recursive copy and the workspace's
+//! binaries. A leaf: it knows no verb.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Context, Result};
-
-/// A scratch folder removed when dropped, also when a check fails half-way.
-pub struct Scratch(pub PathBuf);
-
-impl Scratch {
-    /// A new, empty folder `name-<pid>` in the system's temporary folder.
-    pub fn new(name: &str) -> Result<Scratch> {
-        let dir = std::env::temp_dir().join(format!("{name}-{}", std::process::id()));
-        if dir.exists() {
-            std::fs::remove_dir_all(&dir).with_context(|| format!("clearing {}", dir.display()))?;
-        }
-        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-        Ok(Scratch(dir))
-    }
-
-    pub fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
 
 /// Copies the folder `from` into `to` (created), recursively. Symbolic links are followed: this
 /// is for the project's own trees, never for a student's hand-in (`grade::submission` copies

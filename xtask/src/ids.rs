@@ -1,7 +1,7 @@
-//! Student ids as the grader shows and stores them, and as `cargo xtask handin` checks them. An id is the name of a hand-in's file or
-//! folder, chosen by whoever made it: it may hold a spreadsheet formula, markup, terminal escape
-//! codes, or differ from another only in case or in how an accent is encoded (one folder on
-//! Windows and macOS).
+//! Student ids as folders, as the grader stores them and `cargo xtask handin` checks them. An id
+//! is the name of a hand-in's file or folder, chosen by whoever made it: it may hold a
+//! spreadsheet formula, markup, terminal escape codes, or differ from another only in case or in
+//! how an accent is encoded (one folder on Windows and macOS).
 
 use unicode_normalization::UnicodeNormalization as _;
 
@@ -13,27 +13,6 @@ const WINDOWS_DEVICES: &[&str] = &[
     "con", "prn", "aux", "nul", "com1", "com2", "com3", "com4", "com5", "com6", "com7", "com8",
     "com9", "lpt1", "lpt2", "lpt3", "lpt4", "lpt5", "lpt6", "lpt7", "lpt8", "lpt9",
 ];
-
-/// `text` without control characters (escape codes, newlines, bidirectional overrides), for a
-/// terminal line or a one-line field.
-pub fn printable(text: &str) -> String {
-    text.chars()
-        .filter(|c| !c.is_control() && !is_bidi_control(*c))
-        .collect()
-}
-
-/// `text` without control characters but its line breaks and tabs, for a message shown as a
-/// block.
-pub fn printable_keeping_lines(text: &str) -> String {
-    text.chars()
-        .filter(|c| matches!(c, '\n' | '\t') || (!c.is_control() && !is_bidi_control(*c)))
-        .collect()
-}
-
-/// The characters that reorder what follows them on screen (a name could show as another).
-fn is_bidi_control(c: char) -> bool {
-    matches!(c, '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' | '\u{200e}' | '\u{200f}')
-}
 
 /// The folder name of `id`: its NFC form with every character that is not a letter, a digit, a
 /// space, `-`, `_` or `.` replaced by `_`, no leading or trailing dot or space, no Windows device
@@ -63,12 +42,6 @@ pub fn folder(id: &str) -> String {
     name
 }
 
-/// The key under which two folder names are one folder on a case-insensitive, normalising file
-/// system.
-pub fn folded(folder: &str) -> String {
-    folder.nfc().collect::<String>().to_lowercase()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -85,13 +58,5 @@ mod tests {
         assert_eq!(folder(&"x".repeat(500)).chars().count(), FOLDER_MAX);
         // Decomposed č becomes the precomposed one: the same folder on every system.
         assert_eq!(folder("c\u{30c}"), "\u{10d}");
-        assert_eq!(folded(&folder("ANA")), folded(&folder("ana")));
-        assert_eq!(folded(&folder("c\u{30c}")), folded(&folder("\u{10c}")));
-    }
-
-    #[test]
-    fn printable_text_has_no_escape_codes_or_reordering() {
-        assert_eq!(printable("ana\u{1b}[2J\r\nmarko"), "ana[2Jmarko");
-        assert_eq!(printable("abc\u{202e}fdp.exe"), "abcfdp.exe");
     }
 }

@@ -25,6 +25,7 @@ mod soak;
 mod starter; // teacher only
 mod starter_check; // teacher only
 mod starter_readme; // teacher only
+mod teacher; // teacher only
 
 use std::process::ExitCode;
 

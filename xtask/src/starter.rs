@@ -52,8 +52,10 @@ const TEACHER_ONLY: &[&str] = &[
     "xtask/src/starter_check.rs",
     "xtask/src/gallery.rs",
     "xtask/src/scenario.rs",
+    "xtask/src/teacher.rs",
 ];
-/// A line of the teacher's xtask that ends with this comment is left out of the student's copy.
+/// A line of the teacher's xtask (any file of `xtask/src/`) that ends with this comment is left out
+/// of the student's copy.
 const TEACHER_LINE: &str = "// teacher only";
 
 /// Extensions of the files that may hold solution regions.
@@ -382,8 +384,8 @@ pub fn generate(root: &Path, out: &Path, labs: &[&'static Lab]) -> Result<()> {
                 _ => text.into_bytes(),
             };
         }
-        if path == "xtask/src/main.rs" {
-            let text = String::from_utf8(contents).context("xtask/src/main.rs: not UTF-8")?;
+        if path.starts_with("xtask/src/") && path.ends_with(".rs") {
+            let text = String::from_utf8(contents).with_context(|| format!("{path}: not UTF-8"))?;
             let kept: String = text
                 .lines()
                 .filter(|line| !line.trim_end().ends_with(TEACHER_LINE))

@@ -10,9 +10,8 @@ use std::process::Command;
 
 use anyhow::{bail, Context, Result};
 
-use crate::cargo::{cargo_in, checked};
 use crate::course::{Lab, LABS};
-use crate::files::Scratch;
+use crate::teacher::{cargo_in, checked, Scratch};
 
 /// Clicks of both buttons, a drag, keys that switch the labs' extras, motion: enough to reach the
 /// code of every task, short enough for a few frames.
@@ -50,11 +49,9 @@ pub fn run(root: &Path) -> Result<()> {
     }
     println!("starter-check: two generations are byte-identical");
 
-    // A target directory of its own: cargo names a workspace member's artifacts by its path
-    // relative to the workspace, so the starter's and the solution's crates would share artifacts
-    // and an older solution file could be taken as built by the starter's newer ones.
     let solution_target = crate::cargo::target_dir(root);
     let target = solution_target.join("starter");
+    starter_target(root, &solution_target, &target)?;
     checked(
         {
             let mut c = cargo_in(&a, &target);
@@ -236,6 +233,42 @@ pub fn run(root: &Path) -> Result<()> {
     )?;
     println!("starter-check: the template's own tests pass in the starter");
     Ok(())
+}
+
+/// Makes `target` anew for the starter: a target directory of its own, because cargo names a
+/// workspace member's artifacts by its path relative to the workspace, so the starter's and the
+/// solution's crates would share artifacts and an older solution file could be taken as built by
+/// the starter's newer ones. Its dependencies' units (the registry's crates, which the two
+/// workspaces have alike) are links to the solution's target, which cargo finds fresh by their
+/// hashes (package, version, features, profile, compiler): only the workspace's own crates are
+/// built again, always from nothing.
+fn starter_target(root: &Path, solution_target: &Path, target: &Path) -> Result<()> {
+    if target.exists() {
+        std::fs::remove_dir_all(target)
+            .with_context(|| format!("removing {}", target.display()))?;
+    }
+    let metadata = checked(
+        {
+            let mut c = crate::cargo::cargo(root);
+            c.args(["metadata", "--no-deps", "--format-version", "1", "--locked"]);
+            c
+        },
+        "cargo metadata --no-deps",
+    )?;
+    let metadata: serde_json::Value =
+        serde_json::from_slice(&metadata.stdout).context("cargo metadata's JSON")?;
+    let members: Vec<String> = metadata["packages"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|p| p["name"].as_str().map(str::to_string))
+        .collect();
+    let own = crate::grade::target::Own::members(solution_target, &members)?;
+    if cfg!(unix) {
+        crate::grade::target::lay_out(solution_target, solution_target, &own, target)
+    } else {
+        std::fs::create_dir_all(target).with_context(|| format!("creating {}", target.display()))
+    }
 }
 
 /// The student's loop end to end on each workspace of `workspaces` (a folder and the target it

@@ -28,7 +28,7 @@ pub mod sandbox;
 mod scan;
 mod source;
 pub mod submission;
-mod target;
+pub mod target;
 mod verdict;
 
 use std::collections::{BTreeMap, BTreeSet, VecDeque};
@@ -41,10 +41,11 @@ use anyhow::{bail, Context, Result};
 
 use crate::cargo::target_dir;
 use crate::course::{Lab, Scenario, LABS};
-use crate::files::{copy_dir, Scratch};
+use crate::files::copy_dir;
 use crate::ids;
 use crate::scenario;
 use crate::score::{self, Outcome, Score, TestOutcome};
+use crate::teacher::Scratch;
 use instrument::Place;
 use sandbox::{inside, Isolation, Kind, Mount, Program, Step};
 use scan::Flag;
@@ -243,13 +244,13 @@ fn entries(lab: &Lab, paths: &[PathBuf], copies: &Path) -> Vec<Entry> {
                 folder: format!("{STUDENTS}/unnamed-{}", i + 1),
                 found: Err(format!(
                     "cannot take a student id from the name of {}",
-                    ids::printable(&path.display().to_string())
+                    crate::teacher::printable(&path.display().to_string())
                 )),
             });
             continue;
         };
         let name = ids::folder(&id);
-        let key = ids::folded(&name);
+        let key = crate::teacher::folded(&name);
         let mut folder = format!("{STUDENTS}/{name}");
         let found = if let Some((first, seen)) = taken.get_mut(&key) {
             // Both rows stay, the second under a name of its own.
@@ -258,8 +259,8 @@ fn entries(lab: &Lab, paths: &[PathBuf], copies: &Path) -> Vec<Entry> {
             Err(format!(
                 "refused: the id `{}` is `{}`'s folder on Windows and macOS (they differ only in \
                  case, accents or characters a folder name cannot hold)",
-                ids::printable(&id),
-                ids::printable(first)
+                crate::teacher::printable(&id),
+                crate::teacher::printable(first)
             ))
         } else {
             taken.insert(key, (id.clone(), 1));
@@ -275,7 +276,7 @@ fn entries(lab: &Lab, paths: &[PathBuf], copies: &Path) -> Vec<Entry> {
             };
             copied
                 .and_then(|()| submission::find(&into, lab.name))
-                .map_err(|e| ids::printable(&format!("{e:#}")))
+                .map_err(|e| crate::teacher::printable(&format!("{e:#}")))
         };
         out.push(Entry { id, folder, found });
     }
@@ -1127,9 +1128,9 @@ fn lock<T>(mutex: &Mutex<T>) -> MutexGuard<'_, T> {
 
 /// A submission's result in one line, for the terminal (no control characters of the id's).
 fn one_line(lab: &'static Lab, graded: &Graded, expectations: &Expectations) -> String {
-    let id = ids::printable(&graded.id);
+    let id = crate::teacher::printable(&graded.id);
     if let Some(why) = &graded.refused {
-        return format!("{id}: not graded: {}", ids::printable(why));
+        return format!("{id}: not graded: {}", crate::teacher::printable(why));
     }
     let s = score(lab, graded, expectations);
     let passed = graded.tests.iter().filter(|t| t.passed).count();
@@ -1361,7 +1362,7 @@ pub fn run(root: &Path, args: &Args) -> Result<Summary> {
                             };
                             let _ = std::fs::remove_dir_all(&dir);
                             if !grader.base_intact() {
-                                lock(tampered).push(ids::printable(&entry.id));
+                                lock(tampered).push(crate::teacher::printable(&entry.id));
                             }
                             graded
                         }

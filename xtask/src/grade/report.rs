@@ -18,7 +18,6 @@ use percent_encoding::{utf8_percent_encode, AsciiSet, NON_ALPHANUMERIC};
 
 use super::{score, Expectations, Graded, Picture, Score, REFERENCE};
 use crate::course::{points, Lab};
-use crate::ids;
 use crate::scenario;
 
 /// The most of a build log or a failure message a page shows.
@@ -177,7 +176,7 @@ fn fenced(text: &str) -> String {
 /// `text` as Markdown inline text (an id in a heading): no markup of its own.
 fn markdown_text(text: &str) -> String {
     let mut out = String::new();
-    for c in ids::printable(text).chars() {
+    for c in crate::teacher::printable(text).chars() {
         if "\\`*_{}[]()#+-.!|<>~".contains(c) {
             out.push('\\');
         }
@@ -250,7 +249,7 @@ fn task_kind(tenths: Option<u32>) -> String {
 fn markdown(context: &Run, g: &Graded, s: &Score) -> String {
     let mut md = format!("# {}: {}\n\n", context.lab.name, markdown_text(&g.id));
     for line in headline(context, g, s) {
-        let _ = writeln!(md, "{}\n", ids::printable(&line));
+        let _ = writeln!(md, "{}\n", crate::teacher::printable(&line));
     }
     if g.refused.is_some() {
         return md;
@@ -331,7 +330,8 @@ fn markdown(context: &Run, g: &Graded, s: &Score) -> String {
 }
 
 fn escape(text: &str) -> String {
-    html_escape::encode_double_quoted_attribute(&ids::printable_keeping_lines(text)).into_owned()
+    html_escape::encode_double_quoted_attribute(&crate::teacher::printable_keeping_lines(text))
+        .into_owned()
 }
 
 /// Markdown's inline code (`name`) as HTML, for the headline's lines.
@@ -495,7 +495,7 @@ fn html(context: &Run, g: &Graded, s: &Score) -> Result<String> {
 /// A cell as a spreadsheet shows it: one that would start a formula (`=`, `+`, `-`, `@`, a tab
 /// or a carriage return: OWASP's list) gets a leading `'`, which spreadsheets take as "text".
 fn cell(text: &str) -> String {
-    let text = ids::printable(text);
+    let text = crate::teacher::printable(text);
     if text.starts_with(['=', '+', '-', '@', '\t', '\r']) {
         format!("'{text}")
     } else {

@@ -163,7 +163,7 @@ pub struct Host {
 impl Host {
     /// The toolchain, crate cache and launcher of this process.
     pub fn find() -> Result<Host> {
-        let output = Command::new(crate::cargo::rustc())
+        let output = Command::new(crate::teacher::rustc())
             .args(["--print", "sysroot"])
             .output()
             .context("running rustc --print sysroot")?;

@@ -26,8 +26,9 @@ pub struct Own {
     /// The crate names of the lab's targets (`vjezba1`, `headless`): a binary's messages name
     /// only its copy outside `deps/`, so its `deps/<name>-<hash>` is known by the name.
     pub targets: BTreeSet<String>,
-    /// The lab's package name (`.fingerprint/<name>-<hash>`, `build/<name>-<hash>`).
-    pub package: String,
+    /// The lab's package name (`.fingerprint/<name>-<hash>`, `build/<name>-<hash>`); the
+    /// workspace's every package for [`Own::members`].
+    pub packages: BTreeSet<String>,
 }
 
 impl Own {
@@ -35,7 +36,7 @@ impl Own {
     /// manifest as the build saw it).
     pub fn from_messages(messages: &str, manifest: &Path, package: &str) -> Own {
         let mut own = Own {
-            package: package.to_string(),
+            packages: BTreeSet::from([package.to_string()]),
             ..Own::default()
         };
         for line in messages.lines() {
@@ -61,6 +62,34 @@ impl Own {
         own
     }
 
+    /// Every unit of the packages `packages` in the target directory `target`, known by their
+    /// fingerprints (`<profile>/.fingerprint/<package>-<hash>`, whose hash every file of the unit
+    /// carries): what a workspace laid out like this one must build itself.
+    pub fn members(target: &Path, packages: &[String]) -> Result<Own> {
+        let mut own = Own {
+            packages: packages.iter().cloned().collect(),
+            ..Own::default()
+        };
+        let Ok(profiles) = std::fs::read_dir(target) else {
+            return Ok(own);
+        };
+        for profile in profiles.flatten() {
+            let Ok(units) = std::fs::read_dir(profile.path().join(".fingerprint")) else {
+                continue;
+            };
+            for unit in units.flatten() {
+                let name = unit.file_name();
+                let Some(name) = name.to_str() else { continue };
+                if let Some((package, hash)) = name.rsplit_once('-') {
+                    if is_hash(hash) && own.packages.contains(package) {
+                        own.hashes.insert(hash.to_string());
+                    }
+                }
+            }
+        }
+        Ok(own)
+    }
+
     fn owns(&self, folder: &str, name: &str) -> bool {
         match folder {
             "deps" => {
@@ -75,10 +104,9 @@ impl Own {
                     || of_target(name)
                     || name.strip_prefix("lib").is_some_and(of_target)
             }
-            _ => name
-                .strip_prefix(&self.package)
-                .and_then(|rest| rest.strip_prefix('-'))
-                .is_some_and(is_hash),
+            _ => name.rsplit_once('-').is_some_and(|(package, hash)| {
+                is_hash(hash) && (self.packages.contains(package) || self.hashes.contains(hash))
+            }),
         }
     }
 }
@@ -215,7 +243,7 @@ mod tests {
             std::fs::write(path, "x").unwrap();
         }
         let mut own = Own {
-            package: "vjezba1".into(),
+            packages: BTreeSet::from(["vjezba1".to_string()]),
             ..Own::default()
         };
         own.hashes.insert("0123456789abcdef".into());
@@ -237,5 +265,31 @@ mod tests {
             .exists());
         // Top-level outputs are the hand-in build's own.
         assert!(!target.join("debug/vjezba1").exists());
+    }
+
+    #[test]
+    fn a_workspaces_members_are_known_by_their_fingerprints() {
+        let dir = tempfile::tempdir().unwrap();
+        for file in [
+            "debug/.fingerprint/irg-core-aaaaaaaaaaaaaaaa/lib-irg_core",
+            "debug/.fingerprint/vjezba1-bbbbbbbbbbbbbbbb/test-integration-test-headless",
+            "debug/.fingerprint/glam-cccccccccccccccc/lib-glam",
+            "debug/deps/libirg_core-aaaaaaaaaaaaaaaa.rlib",
+            "debug/deps/headless-bbbbbbbbbbbbbbbb",
+            "debug/deps/libglam-cccccccccccccccc.rlib",
+        ] {
+            let path = dir.path().join(file);
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(path, "x").unwrap();
+        }
+        let members = ["irg-core".to_string(), "vjezba1".to_string()];
+        let own = Own::members(dir.path(), &members).unwrap();
+        assert!(own.owns("deps", "libirg_core-aaaaaaaaaaaaaaaa.rlib"));
+        // A test binary is named after its file, not its package: its hash says whose it is.
+        assert!(own.owns("deps", "headless-bbbbbbbbbbbbbbbb"));
+        assert!(own.owns(".fingerprint", "irg-core-aaaaaaaaaaaaaaaa"));
+        assert!(own.owns("build", "vjezba1-dddddddddddddddd"));
+        assert!(!own.owns("deps", "libglam-cccccccccccccccc.rlib"));
+        assert!(!own.owns(".fingerprint", "glam-cccccccccccccccc"));
     }
 }

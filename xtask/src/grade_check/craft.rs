@@ -202,7 +202,7 @@ pub fn check_class(out: &Path, class: &[Crafted]) -> Result<Vec<String>> {
     let index = std::fs::read_to_string(out.join("index.html"))?;
     for crafted in class {
         // The CSV shows an id that would be a formula as text.
-        let printable = crate::ids::printable(&crafted.id);
+        let printable = crate::teacher::printable(&crafted.id);
         let shown = if printable.starts_with(['=', '+', '-', '@']) {
             format!("'{printable}")
         } else {
@@ -258,7 +258,7 @@ pub fn check_class(out: &Path, class: &[Crafted]) -> Result<Vec<String>> {
             ));
         }
         let escaped =
-            html_escape::encode_double_quoted_attribute(&crate::ids::printable(&crafted.id))
+            html_escape::encode_double_quoted_attribute(&crate::teacher::printable(&crafted.id))
                 .into_owned();
         if !index.contains(&format!(">{escaped}</a>")) {
             problems.push(format!("index.html has no row for {}", crafted.id));

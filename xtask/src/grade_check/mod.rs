@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 
-use crate::files::Scratch;
+use crate::teacher::Scratch;
 use craft::Crafted;
 
 /// The per-test limit of the check: the slowest lab 1 test takes a few seconds (the grader
