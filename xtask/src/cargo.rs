@@ -18,11 +18,34 @@ pub fn program() -> PathBuf {
     std::env::var_os("CARGO").map_or_else(|| "cargo".into(), PathBuf::from)
 }
 
-/// Cargo in the workspace `root`.
+/// Cargo in the workspace `root`, without what `cargo run` told this xtask about itself
+/// ([`RUN_ENV`]).
 pub fn cargo(root: &Path) -> Command {
     let mut c = Command::new(program());
     c.current_dir(root);
+    for (key, _) in std::env::vars_os() {
+        if key.to_str().is_some_and(is_run_env) {
+            c.env_remove(key);
+        }
+    }
     c
+}
+
+/// What `cargo run` sets for the program it runs (here: xtask's manifest, package and binary).
+/// A cargo started with them sees them too, and build scripts that declare
+/// `rerun-if-env-changed=CARGO_MANIFEST_DIR` (ring's does) would then be run again, with all
+/// that depends on them rebuilt, and again by the next cargo run from a shell.
+const RUN_ENV: &[&str] = &[
+    "CARGO_MANIFEST_DIR",
+    "CARGO_MANIFEST_PATH",
+    "CARGO_CRATE_NAME",
+    "CARGO_BIN_NAME",
+    "CARGO_PRIMARY_PACKAGE",
+    "OUT_DIR",
+];
+
+fn is_run_env(key: &str) -> bool {
+    RUN_ENV.contains(&key) || key.starts_with("CARGO_PKG_")
 }
 
 /// Where cargo puts build outputs (`CARGO_TARGET_DIR` or `target/`).
@@ -50,6 +73,20 @@ pub fn last_lines(text: &str, n: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cargo_runs_without_what_cargo_run_told_xtask() {
+        assert!(is_run_env("CARGO_MANIFEST_DIR"));
+        assert!(is_run_env("CARGO_PKG_VERSION_MAJOR"));
+        assert!(!is_run_env("CARGO_TARGET_DIR"));
+        assert!(!is_run_env("CARGO_HOME"));
+        assert!(!is_run_env("CARGO_INCREMENTAL"));
+        // This test runs under cargo, which set CARGO_MANIFEST_DIR for it.
+        let c = cargo(Path::new("."));
+        assert!(c
+            .get_envs()
+            .any(|(k, v)| k == "CARGO_MANIFEST_DIR" && v.is_none()));
+    }
 
     #[test]
     fn last_lines_keeps_the_end() {

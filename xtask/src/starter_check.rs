@@ -378,6 +378,9 @@ fn classroom_step(dir: &Path, target: &Path, command: &str) -> Result<bool> {
         "CARGO_HOME",
         "RUSTUP_HOME",
         "RUSTUP_TOOLCHAIN",
+        // The workflow sets it to 0 as CI does; kept as this run has it, so the steps find the
+        // builds of the steps before them fresh.
+        "CARGO_INCREMENTAL",
     ] {
         if let Some(value) = std::env::var_os(key) {
             shell.env(key, value);

@@ -190,10 +190,17 @@ mod tests {
             .env(GRADE_FD_ENV, "7")
             .stdout(std::process::Stdio::null())
             .stderr(std::process::Stdio::null());
-        // SAFETY: dup2 is async-signal-safe; it puts the pipe at descriptor 7 in the child only.
+        // SAFETY: dup2 and fcntl are async-signal-safe; they put the pipe at descriptor 7 in the
+        // child only. The pipe may already be descriptor 7 here (the tests run beside each other
+        // and open pipes of their own), and dup2 onto itself would keep close-on-exec set.
         unsafe {
             child.pre_exec(move || {
-                if libc::dup2(raw, 7) < 0 {
+                let kept = if raw == 7 {
+                    libc::fcntl(7, libc::F_SETFD, 0)
+                } else {
+                    libc::dup2(raw, 7)
+                };
+                if kept < 0 {
                     return Err(std::io::Error::last_os_error());
                 }
                 Ok(())
