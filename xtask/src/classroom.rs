@@ -94,7 +94,7 @@ pub fn workflow(labs: &[&Lab], packages: &str) -> String {
     yaml.push_str(
         "      - name: Rust (stable)\n        run: rustup update stable --no-self-update && rustup default stable\n\
          \x20     # The dependencies, between pushes; the labs' own crates are built again from the push.\n\
-         \x20     - uses: actions/cache@v4\n        with:\n          path: |\n            ~/.cargo/registry\n            \
+         \x20     - uses: actions/cache@v5\n        with:\n          path: |\n            ~/.cargo/registry\n            \
          ~/.cargo/git\n            target\n          \
          key: classroom-${{ runner.os }}-${{ hashFiles('Cargo.lock') }}\n          \
          restore-keys: classroom-${{ runner.os }}-\n\
