@@ -16,6 +16,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 
 /// Folders of a profile's build directory whose entries are linked one by one.
+#[cfg(unix)]
 const LINKED: &[&str] = &["deps", "build", ".fingerprint"];
 
 /// What of the base belongs to the graded lab, and is left out of every hand-in's target.
@@ -90,6 +91,8 @@ impl Own {
         Ok(own)
     }
 
+    /// Whether `name` in the profile folder `folder` is one of these units (links are Unix's).
+    #[cfg(unix)]
     fn owns(&self, folder: &str, name: &str) -> bool {
         match folder {
             "deps" => {
@@ -196,7 +199,8 @@ impl Snapshot {
     }
 }
 
-#[cfg(test)]
+// Links, and so what they leave out, are Unix's.
+#[cfg(all(test, unix))]
 mod tests {
     use super::*;
 
@@ -226,7 +230,6 @@ mod tests {
         assert!(!own.owns("build", "vjezba1-notahash"));
     }
 
-    #[cfg(unix)]
     #[test]
     fn a_hand_ins_target_links_all_but_the_labs_own() {
         let dir = tempfile::tempdir().unwrap();
