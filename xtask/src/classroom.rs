@@ -97,8 +97,20 @@ pub fn workflow(labs: &[&Lab], packages: &str) -> String {
          \x20     - uses: actions/cache@v5\n        with:\n          path: |\n            ~/.cargo/registry\n            \
          ~/.cargo/git\n            target\n          \
          key: classroom-${{ runner.os }}-${{ hashFiles('Cargo.lock') }}\n          \
-         restore-keys: classroom-${{ runner.os }}-\n\
-         \x20     - name: Build every lab's tests once\n        run: cargo test --workspace --no-run --locked\n",
+         restore-keys: classroom-${{ runner.os }}-\n",
+    );
+    // What the steps build, built before them: xtask, and each lab's tests as `check` builds them
+    // (`-p LAB` alone, whose features can differ from the workspace's), so no step spends its
+    // time limit compiling dependencies. A lab that does not compile must not stop the job: its
+    // steps fail and show the compiler's errors, and the other labs' steps still earn points.
+    let labs_list: Vec<&str> = labs.iter().map(|l| l.name).collect();
+    let _ = write!(
+        yaml,
+        "      - name: Build what the steps run (xtask, each lab's tests as check builds them)\n        \
+         continue-on-error: true\n        \
+         run: |\n          cargo build --locked -p xtask\n          \
+         for lab in {}; do cargo test --no-run --locked -p \"$lab\"; done\n",
+        labs_list.join(" ")
     );
     for step in &steps {
         let _ = write!(
@@ -196,6 +208,11 @@ mod tests {
             .all(|r| !r.is_empty() && r.chars().all(|c| c.is_ascii_alphanumeric())));
         assert_eq!(runners.split(',').count(), steps.len());
         assert!(yaml.contains("install -y -qq --no-install-recommends build-essential libegl1"));
+        // The build before the steps is each lab's as check builds it, and never ends the job.
+        assert!(yaml.contains(
+            "for lab in vjezba1 vjezba2; do cargo test --no-run --locked -p \"$lab\"; done"
+        ));
+        assert!(yaml.contains("continue-on-error: true"));
     }
 
     #[test]
