@@ -618,7 +618,13 @@ mod tests {
                 .filter_map(|f| std::fs::read_to_string(f).ok())
                 .flat_map(|text| {
                     text.lines()
-                        .filter_map(|l| l.trim().strip_prefix("// task:").map(str::to_string))
+                        // A region's task line; in the starter, the TODO line that replaced it.
+                        .filter_map(|l| {
+                            let l = l.trim();
+                            l.strip_prefix("// task:")
+                                .or_else(|| l.strip_prefix("// TODO(student):"))
+                                .map(str::to_string)
+                        })
                         .collect::<Vec<_>>()
                 })
                 .collect()
