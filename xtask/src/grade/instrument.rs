@@ -19,48 +19,8 @@ use proc_macro2::{Delimiter, TokenStream, TokenTree};
 
 use super::source::{
     attribute_at, attribute_is, ident_name, is_ident, is_path_separator, is_punct, line_column,
-    range, test_module, tokens,
+    range, test_module, tokens, STD_MACROS,
 };
-
-/// The macros of the standard library that the course's tests may use; each gets its `::std::`.
-const STD_MACROS: &[&str] = &[
-    "assert",
-    "assert_eq",
-    "assert_ne",
-    "assert_matches",
-    "debug_assert",
-    "debug_assert_eq",
-    "debug_assert_ne",
-    "panic",
-    "unreachable",
-    "unimplemented",
-    "todo",
-    "matches",
-    "format",
-    "format_args",
-    "print",
-    "println",
-    "eprint",
-    "eprintln",
-    "write",
-    "writeln",
-    "vec",
-    "concat",
-    "stringify",
-    "line",
-    "column",
-    "file",
-    "module_path",
-    "cfg",
-    "env",
-    "option_env",
-    "include",
-    "include_str",
-    "include_bytes",
-    "dbg",
-    "thread_local",
-    "compile_error",
-];
 
 const STARTED: &str = "::irg_core::testing::grading::started();";
 const FINISHED: &str = "::irg_core::testing::grading::finished();";

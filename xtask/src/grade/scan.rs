@@ -9,7 +9,9 @@ use std::path::{Component, Path};
 
 use proc_macro2::{Delimiter, Literal, TokenStream, TokenTree};
 
-use super::source::{attribute_at, ident_name, is_cfg_test, is_ident, is_punct, tokens};
+use super::source::{
+    attribute_at, ident_name, is_cfg_test, is_ident, is_punct, tokens, STD_MACROS,
+};
 
 /// Why a line is worth reading.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -105,26 +107,6 @@ impl fmt::Display for Flag {
         }
     }
 }
-
-const STD_MACROS: &[&str] = &[
-    "assert",
-    "assert_eq",
-    "assert_ne",
-    "debug_assert",
-    "debug_assert_eq",
-    "debug_assert_ne",
-    "panic",
-    "unreachable",
-    "unimplemented",
-    "todo",
-    "matches",
-    "format",
-    "vec",
-    "println",
-    "eprintln",
-    "write",
-    "writeln",
-];
 
 /// The flags of one source file `file` (relative to the crate, `/`-separated) with text `text`.
 /// A line the course's own version of the file (`course`, without its test module) also has is

@@ -6,6 +6,47 @@ use std::ops::Range;
 
 use proc_macro2::{Delimiter, Spacing, TokenStream, TokenTree};
 
+/// The macros of the standard library that the course's tests may use: the instrumented tests
+/// call each through `::std::`, and a hand-in that defines one by that name is a line to read.
+pub const STD_MACROS: &[&str] = &[
+    "assert",
+    "assert_eq",
+    "assert_ne",
+    "assert_matches",
+    "debug_assert",
+    "debug_assert_eq",
+    "debug_assert_ne",
+    "panic",
+    "unreachable",
+    "unimplemented",
+    "todo",
+    "matches",
+    "format",
+    "format_args",
+    "print",
+    "println",
+    "eprint",
+    "eprintln",
+    "write",
+    "writeln",
+    "vec",
+    "concat",
+    "stringify",
+    "line",
+    "column",
+    "file",
+    "module_path",
+    "cfg",
+    "env",
+    "option_env",
+    "include",
+    "include_str",
+    "include_bytes",
+    "dbg",
+    "thread_local",
+    "compile_error",
+];
+
 /// The tokens of `text`, or why it is not Rust on its own (a delimiter left open, a string or a
 /// comment not ended), with the line.
 pub fn tokens(text: &str) -> Result<TokenStream, String> {
