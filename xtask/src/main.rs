@@ -69,6 +69,9 @@ enum Command {
     Grade(grade::Args), // teacher only
     #[command(about = "The grader grades crafted hand-ins as it must")] // teacher only
     GradeCheck(grade_check::Args), // teacher only
+    #[command(about = "A new target directory with this one's dependencies (.ci/fresh-system)")]
+    // teacher only
+    SeedTarget(grade::target::SeedArgs), // teacher only
     #[command(hide = true)] // teacher only
     Limits(grade::sandbox::LimitsArgs), // teacher only
 }
@@ -91,6 +94,7 @@ fn main() -> ExitCode {
         Command::Gallery(args) => gallery::run(&root, &args), // teacher only
         Command::Grade(args) => grade::run(&root, &args).map(drop), // teacher only
         Command::GradeCheck(args) => grade_check::run(&root, &args), // teacher only
+        Command::SeedTarget(args) => grade::target::seed_command(&root, &args), // teacher only
         Command::Limits(args) => grade::sandbox::launch(&args), // teacher only
     };
     match result {

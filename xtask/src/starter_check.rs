@@ -232,6 +232,9 @@ pub fn run(root: &Path) -> Result<()> {
         "the template's tests (irg-core, tests/, xtask) in the starter",
     )?;
     println!("starter-check: the template's own tests pass in the starter");
+    // Made anew by every run, and as large as a second workspace's build (11 GB here): kept only
+    // when a check failed, to look into.
+    std::fs::remove_dir_all(&target).with_context(|| format!("removing {}", target.display()))?;
     Ok(())
 }
 
@@ -247,22 +250,7 @@ fn starter_target(root: &Path, solution_target: &Path, target: &Path) -> Result<
         std::fs::remove_dir_all(target)
             .with_context(|| format!("removing {}", target.display()))?;
     }
-    let metadata = checked(
-        {
-            let mut c = crate::cargo::cargo(root);
-            c.args(["metadata", "--no-deps", "--format-version", "1", "--locked"]);
-            c
-        },
-        "cargo metadata --no-deps",
-    )?;
-    let metadata: serde_json::Value =
-        serde_json::from_slice(&metadata.stdout).context("cargo metadata's JSON")?;
-    let members: Vec<String> = metadata["packages"]
-        .as_array()
-        .into_iter()
-        .flatten()
-        .filter_map(|p| p["name"].as_str().map(str::to_string))
-        .collect();
+    let members = crate::teacher::members(root)?;
     let own = crate::grade::target::Own::members(solution_target, &members)?;
     if cfg!(unix) {
         crate::grade::target::lay_out(solution_target, solution_target, &own, target)

@@ -28,6 +28,54 @@ pub fn cargo_in(dir: &Path, target: &Path) -> Command {
     c
 }
 
+/// `cargo metadata`'s JSON of the workspace `root` (`deps`: with its dependencies too).
+fn metadata(root: &Path, deps: bool) -> Result<serde_json::Value> {
+    let mut c = crate::cargo::cargo(root);
+    c.args(["metadata", "--format-version", "1", "--locked"]);
+    if !deps {
+        c.arg("--no-deps");
+    }
+    let output = checked(c, "cargo metadata")?;
+    serde_json::from_slice(&output.stdout).context("cargo metadata's JSON")
+}
+
+/// The names of the packages of `metadata` that pass `keep`.
+fn package_names(
+    metadata: &serde_json::Value,
+    keep: impl Fn(&serde_json::Value) -> bool,
+) -> Vec<String> {
+    let mut names: Vec<String> = metadata["packages"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter(|p| keep(p))
+        .filter_map(|p| p["name"].as_str().map(str::to_string))
+        .collect();
+    names.sort();
+    names.dedup();
+    names
+}
+
+/// The workspace's own packages: what a workspace laid out like this one builds itself.
+pub fn members(root: &Path) -> Result<Vec<String>> {
+    Ok(package_names(&metadata(root, false)?, |_| true))
+}
+
+/// Build-time crates with which a build script finds or builds native code on the system it runs
+/// on.
+const PROBES: &[&str] = &["pkg-config", "cc", "bindgen", "cmake", "vcpkg"];
+
+/// The dependencies whose builds look at the system they run on: a `links` key, or a build
+/// script that uses one of [`PROBES`] (russimp-sys, x11-dl, openssl-sys, ring, ...).
+pub fn system_crates(root: &Path) -> Result<Vec<String>> {
+    Ok(package_names(&metadata(root, true)?, |p| {
+        !p["links"].is_null()
+            || p["dependencies"].as_array().into_iter().flatten().any(|d| {
+                d["kind"] == "build" && d["name"].as_str().is_some_and(|n| PROBES.contains(&n))
+            })
+    }))
+}
+
 /// A scratch folder removed when dropped, also when a check fails half-way.
 pub struct Scratch(pub PathBuf);
 

@@ -474,6 +474,20 @@ impl Grader<'_> {
     /// Builds the course's dependencies into the base, and learns which of its units are the
     /// lab's own (left out of every hand-in's target).
     fn build_base(&mut self, scratch: &Path) -> Result<()> {
+        if !self.base.join("debug").exists() {
+            // A new base starts as the teacher's build of the registry's crates (the course's
+            // own are built here, from the grading workspace): the same crates, sources and
+            // compiler, so cargo builds again only what differs.
+            let from = target_dir(self.root);
+            let members = crate::teacher::members(self.root)?;
+            let started = Instant::now();
+            let copied = target::seed(&from, &self.base, &target::Own::members(&from, &members)?)?;
+            println!(
+                "grade: the base starts as {copied} entries of {} ({:.1} s)",
+                from.display(),
+                started.elapsed().as_secs_f64()
+            );
+        }
         std::fs::create_dir_all(&self.base)?;
         let (work, target, mounts) = if self.isolation.is_sandboxed() {
             let mut mounts = vec![
@@ -540,12 +554,8 @@ impl Grader<'_> {
                     continue;
                 }
                 let copy = scratch.join("writable-sources").join(&name);
-                copy_keeping_times(&package.path(), &copy)?;
-                let seen = Path::new(inside::CARGO_HOME)
-                    .join("registry/src")
-                    .join(index.file_name())
-                    .join(&name);
-                mounts.push(Mount::writable(copy, seen));
+                target::copy_keeping_times(&package.path(), &copy)?;
+                mounts.push(Mount::writable(copy, package.path()));
             }
         }
         Ok(mounts)
@@ -608,7 +618,7 @@ impl Grader<'_> {
         // could write to a shared one), with the times of the course's files kept so that the
         // base's dependencies stay fresh.
         let work = dir.join("workspace");
-        copy_keeping_times(&self.course, &work)?;
+        target::copy_keeping_times(&self.course, &work)?;
         let krate = work.join("crates").join(self.lab.name);
         std::fs::remove_dir_all(&krate)?;
         copy_dir(&dir.join("crate"), &krate)?;
@@ -1097,26 +1107,6 @@ fn sync_tree(from: &Path, to: &Path) -> Result<()> {
                     .with_context(|| format!("writing {}", target.display()))?;
                 std::fs::set_permissions(&target, std::fs::metadata(&source)?.permissions())?;
             }
-        }
-    }
-    Ok(())
-}
-
-/// Copies `from` into `to` keeping each file's modification time (cargo's freshness).
-fn copy_keeping_times(from: &Path, to: &Path) -> Result<()> {
-    std::fs::create_dir_all(to).with_context(|| format!("creating {}", to.display()))?;
-    for entry in std::fs::read_dir(from).with_context(|| format!("reading {}", from.display()))? {
-        let entry = entry?;
-        let target = to.join(entry.file_name());
-        if entry.file_type()?.is_dir() {
-            copy_keeping_times(&entry.path(), &target)?;
-        } else {
-            std::fs::copy(entry.path(), &target)?;
-            let modified = entry.metadata()?.modified()?;
-            std::fs::File::options()
-                .write(true)
-                .open(&target)?
-                .set_modified(modified)?;
         }
     }
     Ok(())

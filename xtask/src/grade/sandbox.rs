@@ -30,7 +30,6 @@ pub mod inside {
     /// Where a scenario writes its picture.
     pub const PICTURES: &str = "/irg/pictures";
     pub const TOOLCHAIN: &str = "/irg/toolchain";
-    pub const CARGO_HOME: &str = "/irg/cargo";
     pub const LAUNCHER: &str = "/irg/bin/xtask";
 }
 
@@ -246,18 +245,13 @@ impl Isolation {
     pub fn command(&self, step: &Step) -> Command {
         let host = self.host();
         let sandboxed = self.is_sandboxed();
-        let (toolchain, cargo_home, launcher) = if sandboxed {
+        let (toolchain, launcher) = if sandboxed {
             (
                 PathBuf::from(inside::TOOLCHAIN),
-                PathBuf::from(inside::CARGO_HOME),
                 PathBuf::from(inside::LAUNCHER),
             )
         } else {
-            (
-                host.toolchain.clone(),
-                host.cargo_home.clone(),
-                host.launcher.clone(),
-            )
+            (host.toolchain.clone(), host.launcher.clone())
         };
         let program = match &step.program {
             Program::Cargo => toolchain.join("bin").join("cargo"),
@@ -267,7 +261,7 @@ impl Isolation {
             ("HOME".into(), "/tmp".into()),
             ("TMPDIR".into(), "/tmp".into()),
             ("LANG".into(), "C.UTF-8".into()),
-            ("CARGO_HOME".into(), cargo_home.into()),
+            ("CARGO_HOME".into(), host.cargo_home.clone().into()),
             ("RUSTC".into(), toolchain.join("bin").join("rustc").into()),
             ("CARGO_TERM_COLOR".into(), "never".into()),
             ("CARGO_INCREMENTAL".into(), "0".into()),
@@ -414,17 +408,16 @@ fn bwrap_args(host: &Host, step: &Step) -> Vec<OsString> {
         "--ro-bind".into(),
         host.toolchain.clone().into(),
         inside::TOOLCHAIN.into(),
+        // The crate cache where the teacher's builds saw it: a registry crate's fingerprint
+        // hashes its source's path, so the base can start as a copy of the teacher's target
+        // (`target::seed`). Only the cache: the rest of CARGO_HOME (credentials) is not there.
         "--tmpfs".into(),
-        inside::CARGO_HOME.into(),
+        host.cargo_home.clone().into(),
     ]);
     for cache in ["registry", "git"] {
         let from = host.cargo_home.join(cache);
         if from.is_dir() {
-            args.extend([
-                "--ro-bind".into(),
-                from.into(),
-                Path::new(inside::CARGO_HOME).join(cache).into(),
-            ]);
+            args.extend(["--ro-bind".into(), from.clone().into(), from.into()]);
         }
     }
     args.extend([

@@ -9,15 +9,17 @@
 //! profile) and by the times of its files: the base is built after the grading workspace is laid
 //! out, and the hand-in's lab crate is written after the base, so every file cargo compares is as
 //! new as it must be.
+//!
+//! A new base starts as a copy of the teacher's own build of the registry's crates ([`seed`]): the
+//! sandbox shows the crate cache at the teacher's path, so only the course's crates are built.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
-/// Folders of a profile's build directory whose entries are linked one by one.
-#[cfg(unix)]
-const LINKED: &[&str] = &["deps", "build", ".fingerprint"];
+/// Folders of a profile's build directory that hold its units, entry by entry.
+const UNITS: &[&str] = &["deps", "build", ".fingerprint"];
 
 /// What of the base belongs to the graded lab, and is left out of every hand-in's target.
 #[derive(Debug, Default)]
@@ -91,8 +93,7 @@ impl Own {
         Ok(own)
     }
 
-    /// Whether `name` in the profile folder `folder` is one of these units (links are Unix's).
-    #[cfg(unix)]
+    /// Whether `name` in the profile folder `folder` is one of these units.
     fn owns(&self, folder: &str, name: &str) -> bool {
         match folder {
             "deps" => {
@@ -141,7 +142,7 @@ pub fn lay_out(base: &Path, base_seen: &Path, own: &Own, target: &Path) -> Resul
             continue;
         }
         let profile_name = profile.file_name();
-        for folder in LINKED {
+        for folder in UNITS {
             let from = profile.path().join(folder);
             let Ok(entries) = std::fs::read_dir(&from) else {
                 continue;
@@ -166,6 +167,86 @@ pub fn lay_out(base: &Path, base_seen: &Path, own: &Own, target: &Path) -> Resul
 #[cfg(not(unix))]
 pub fn lay_out(_base: &Path, _base_seen: &Path, _own: &Own, _target: &Path) -> Result<()> {
     anyhow::bail!("the grader needs a Unix system")
+}
+
+/// Copies the units of `from`'s `debug` profile, but `skip`'s, into the target directory `to`,
+/// with their files' times, and says how many entries it copied. Cargo finds a copied unit as
+/// built as it was in `from`, wherever the workspace sits, where the crate cache and the toolchain
+/// are where `from`'s build saw them (a registry crate's fingerprint hashes its source's path)
+/// and its features are alike; a unit that differs is built again, so a seed may save time and
+/// can never make a build wrong. Copies, not links: what is built again overwrites a copy only.
+pub fn seed(from: &Path, to: &Path, skip: &Own) -> Result<usize> {
+    let mut copied = 0;
+    for folder in UNITS {
+        let source = from.join("debug").join(folder);
+        let Ok(entries) = std::fs::read_dir(&source) else {
+            continue;
+        };
+        let into = to.join("debug").join(folder);
+        std::fs::create_dir_all(&into).with_context(|| format!("creating {}", into.display()))?;
+        for entry in entries.flatten() {
+            let name = entry.file_name();
+            let Some(text) = name.to_str() else { continue };
+            if skip.owns(folder, text) {
+                continue;
+            }
+            copy_keeping_times(&entry.path(), &into.join(&name))?;
+            copied += 1;
+        }
+    }
+    Ok(copied)
+}
+
+/// Copies the file or folder `from` to `to`, every file with its modification time (which cargo
+/// compares with its sources' and its dependencies').
+pub fn copy_keeping_times(from: &Path, to: &Path) -> Result<()> {
+    let meta = std::fs::metadata(from).with_context(|| format!("reading {}", from.display()))?;
+    if meta.is_dir() {
+        std::fs::create_dir_all(to).with_context(|| format!("creating {}", to.display()))?;
+        for entry in
+            std::fs::read_dir(from).with_context(|| format!("reading {}", from.display()))?
+        {
+            let entry = entry?;
+            copy_keeping_times(&entry.path(), &to.join(entry.file_name()))?;
+        }
+        return Ok(());
+    }
+    std::fs::copy(from, to).with_context(|| format!("copying {}", from.display()))?;
+    std::fs::File::options()
+        .write(true)
+        .open(to)?
+        .set_modified(meta.modified()?)
+        .with_context(|| format!("setting the time of {}", to.display()))
+}
+
+/// Arguments of `cargo xtask seed-target`.
+#[derive(clap::Args)]
+pub struct SeedArgs {
+    /// The new target directory.
+    to: PathBuf,
+    /// Also leave out the crates whose builds look at the system (a `links` key, or a build
+    /// script that uses pkg-config, cc, bindgen, cmake or vcpkg), so the build finds them anew
+    /// where it runs.
+    #[arg(long)]
+    system_crates_anew: bool,
+}
+
+/// `cargo xtask seed-target`: a new target directory holding this workspace's built
+/// dependencies (every unit but the workspace's own), for `.ci/fresh-system`.
+pub fn seed_command(root: &Path, args: &SeedArgs) -> Result<()> {
+    let mut anew = crate::teacher::members(root)?;
+    if args.system_crates_anew {
+        anew.extend(crate::teacher::system_crates(root)?);
+    }
+    let from = crate::cargo::target_dir(root);
+    let copied = seed(&from, &args.to, &Own::members(&from, &anew)?)?;
+    println!(
+        "seed-target: {copied} entries of {} copied into {}; built anew: {}",
+        from.display(),
+        args.to.display(),
+        anew.join(", ")
+    );
+    Ok(())
 }
 
 /// What the base holds: every file's path, size and modification time (and, on Unix, its inode's
@@ -268,6 +349,51 @@ mod tests {
             .exists());
         // Top-level outputs are the hand-in build's own.
         assert!(!target.join("debug/vjezba1").exists());
+    }
+
+    #[test]
+    fn a_seed_copies_all_but_the_skipped_units_with_their_times() {
+        let dir = tempfile::tempdir().unwrap();
+        let from = dir.path().join("from");
+        let old = std::time::SystemTime::UNIX_EPOCH + std::time::Duration::from_secs(1_000_000);
+        for file in [
+            "debug/.fingerprint/glam-cccccccccccccccc/lib-glam",
+            "debug/.fingerprint/vjezba1-bbbbbbbbbbbbbbbb/lib-vjezba1",
+            "debug/deps/libglam-cccccccccccccccc.rlib",
+            "debug/deps/libvjezba1-bbbbbbbbbbbbbbbb.rlib",
+            "debug/build/x11-dl-eeeeeeeeeeeeeeee/output",
+            "debug/vjezba1",
+        ] {
+            let path = from.join(file);
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(&path, "x").unwrap();
+            std::fs::File::options()
+                .write(true)
+                .open(&path)
+                .unwrap()
+                .set_modified(old)
+                .unwrap();
+        }
+        let skip = Own::members(&from, &["vjezba1".to_string()]).unwrap();
+        let to = dir.path().join("to");
+        assert_eq!(seed(&from, &to, &skip).unwrap(), 3);
+        for kept in [
+            "debug/.fingerprint/glam-cccccccccccccccc/lib-glam",
+            "debug/deps/libglam-cccccccccccccccc.rlib",
+            "debug/build/x11-dl-eeeeeeeeeeeeeeee/output",
+        ] {
+            let meta = std::fs::metadata(to.join(kept)).unwrap();
+            assert_eq!(meta.modified().unwrap(), old, "{kept}");
+            assert!(!meta.file_type().is_symlink());
+        }
+        for left in [
+            "debug/.fingerprint/vjezba1-bbbbbbbbbbbbbbbb",
+            "debug/deps/libvjezba1-bbbbbbbbbbbbbbbb.rlib",
+            // Top-level outputs are the new build's own.
+            "debug/vjezba1",
+        ] {
+            assert!(!to.join(left).exists(), "{left}");
+        }
     }
 
     #[test]
