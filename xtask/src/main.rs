@@ -69,8 +69,7 @@ enum Command {
     Grade(grade::Args), // teacher only
     #[command(about = "The grader grades crafted hand-ins as it must")] // teacher only
     GradeCheck(grade_check::Args), // teacher only
-    #[command(about = "A new target directory with this one's dependencies (.ci/fresh-system)")]
-    // teacher only
+    #[command(about = "A new target directory with this one's dependencies")] // teacher only
     SeedTarget(grade::target::SeedArgs), // teacher only
     #[command(hide = true)] // teacher only
     Limits(grade::sandbox::LimitsArgs), // teacher only

@@ -313,6 +313,28 @@ fn workspace_files(root: &Path) -> Result<Vec<String>> {
     Ok(files)
 }
 
+/// `text` without its lines that end in [`TEACHER_LINE`]. A marker on a line of its own is an
+/// error: rustfmt puts a long line's trailing comment there, and leaving out only the comment
+/// would keep the line it was meant for (a clap attribute without its verb does not compile).
+fn without_teacher_lines(path: &str, text: &str) -> Result<String> {
+    let mut kept = String::new();
+    for (n, line) in text.lines().enumerate() {
+        let line_end = line.trim_end();
+        if line_end.trim_start() == TEACHER_LINE {
+            bail!(
+                "{path}:{}: `{TEACHER_LINE}` stands on a line of its own (rustfmt moves a long \
+                 line's comment): shorten the line it belongs to so the comment ends it",
+                n + 1
+            );
+        }
+        if !line_end.ends_with(TEACHER_LINE) {
+            kept.push_str(line);
+            kept.push('\n');
+        }
+    }
+    Ok(kept)
+}
+
 fn teacher_only(path: &str) -> bool {
     TEACHER_ONLY
         .iter()
@@ -386,12 +408,7 @@ pub fn generate(root: &Path, out: &Path, labs: &[&'static Lab]) -> Result<()> {
         }
         if path.starts_with("xtask/src/") && path.ends_with(".rs") {
             let text = String::from_utf8(contents).with_context(|| format!("{path}: not UTF-8"))?;
-            let kept: String = text
-                .lines()
-                .filter(|line| !line.trim_end().ends_with(TEACHER_LINE))
-                .map(|line| format!("{line}\n"))
-                .collect();
-            contents = kept.into_bytes();
+            contents = without_teacher_lines(&path, &text)?.into_bytes();
         }
         outputs.insert(path, contents);
     }
@@ -645,6 +662,23 @@ mod tests {
         let broken = starter.replace("// END TODO\n", "");
         let filled = fill("lib.rs", &broken, &solution, &found);
         assert!(filled.is_err() || filled.is_ok_and(|f| f != solution));
+    }
+
+    #[test]
+    fn a_teacher_marker_alone_on_its_line_is_an_error() {
+        let kept = without_teacher_lines(
+            "xtask/src/main.rs",
+            "    Check,\n    Grade, // teacher only\n}\n",
+        )
+        .unwrap();
+        assert_eq!(kept, "    Check,\n}\n");
+        let moved =
+            "    #[command(about = \"long\")]\n    // teacher only\n    Seed, // teacher only\n";
+        let error = without_teacher_lines("xtask/src/main.rs", moved).unwrap_err();
+        assert!(
+            error.to_string().contains("xtask/src/main.rs:2:"),
+            "{error}"
+        );
     }
 
     #[test]
