@@ -50,6 +50,19 @@ pub fn run(root: &Path) -> Result<()> {
     println!("starter-check: two generations are byte-identical");
 
     let solution_target = crate::cargo::target_dir(root);
+    // What the Classroom steps build on the solution (each lab's tests with `-p LAB`, whose
+    // dependencies' features differ from the workspace's), built before the starter's target is
+    // laid out, so the starter links those dependencies too instead of compiling them again.
+    for lab in LABS.iter().filter(|l| !l.tasks.is_empty()) {
+        checked(
+            {
+                let mut c = cargo_in(root, &solution_target);
+                c.args(["test", "--no-run", "--locked", "-p", lab.name]);
+                c
+            },
+            &format!("cargo test --no-run -p {} (solution)", lab.name),
+        )?;
+    }
     let target = solution_target.join("starter");
     starter_target(root, &solution_target, &target)?;
     checked(
@@ -142,15 +155,18 @@ pub fn run(root: &Path) -> Result<()> {
         let mut required_failing = 0;
         let mut seconds = 0.0;
         for (i, step) in lab_steps.iter().enumerate() {
-            for (w, (dir, target)) in [(root, &solution_target), (a.as_path(), &target)]
-                .into_iter()
-                .enumerate()
-            {
+            // The two workspaces build into targets of their own, so a step runs in both at
+            // once (cargo's own work in a step is mostly on one core).
+            let (solved, took, on_starter) = std::thread::scope(|s| {
+                let on_starter = s.spawn(|| classroom_step(&a, &target, &step.command));
                 let started = std::time::Instant::now();
-                let passed = classroom_step(dir, target, &step.command)?;
-                if w == 0 {
-                    seconds += started.elapsed().as_secs_f64();
-                }
+                let solved = classroom_step(root, &solution_target, &step.command);
+                (solved, started.elapsed(), on_starter.join())
+            });
+            let on_starter = on_starter
+                .map_err(|_| anyhow::anyhow!("the starter's `{}` panicked", step.command))?;
+            seconds += took.as_secs_f64();
+            for (w, passed) in [solved?, on_starter?].into_iter().enumerate() {
                 if passed {
                     points[w] += step.max_score;
                 }
